@@ -1,0 +1,300 @@
+"""Ball, disk and segment queries of a cell decomposition: the geometry of ``Post_i`` and of the closed loop's path.
+
+``Post_i`` (Def. indiv_WTS, with the transition law of PAPER-NOTES) is the set of cells meeting an open ball of
+radius ``lam v_max dt`` around ``x_{l_i,G} + dt f_i(x_G)``; the verification crosses straight segments. These
+queries use the grid arithmetic of :class:`~mitlplan.abstraction.decomposition.Decomposition` (a mix-in of it):
+candidate boxes from index ranges, exact box distances in numpy, shapely only for the cut pieces.
+"""
+
+from __future__ import annotations
+
+import math
+from collections.abc import Sequence
+
+import numpy as np
+import shapely
+from shapely.geometry import Point, Polygon
+
+
+class BallQueries:
+    """The queries, mixed into :class:`~mitlplan.abstraction.decomposition.Decomposition` (which holds the data)."""
+
+    def _piece_distance(self, c: int, p: np.ndarray) -> float:
+        piece = self.pieces[c]
+        if isinstance(piece, Polygon):
+            return float(piece.distance(Point(float(p[0]), float(p[1]))))
+        d = [max(lo - float(p[a]), 0.0, float(p[a]) - hi) for a, (lo, hi) in enumerate(piece)]
+        return math.sqrt(sum(v * v for v in d))
+
+    def cells_in_ball(self, centre: Sequence[float], radius: float) -> frozenset[int]:
+        """Cells meeting the *open* ball ``{y : |y - centre| < radius}`` (so each has interior points in the ball).
+
+        For robustness a cell counts only when it comes closer than ``radius - ball_margin`` to ``centre``
+        (``ball_margin = 1e-9`` grid box sides), so a cell barely grazed by the ball is left out.
+        With ``radius == 0`` this is the cell containing ``centre`` (boundary rule), or nothing outside.
+
+        Parameters
+        ----------
+        centre : sequence of float
+            The ball's centre.
+        radius : float
+            Its radius.
+
+        Returns
+        -------
+        frozenset of int
+            The cells.
+
+        Examples
+        --------
+        >>> from mitlplan.abstraction import decompose
+        >>> dec = decompose([(0, 4), (0, 2)], cell_size=1)
+        >>> sorted(dec.cells_in_ball((0.5, 0.5), 1.0)), sorted(dec.cells_in_ball((0.5, 0.5), 0.5))
+        ([0, 1, 2, 3], [0])
+        """
+        r = float(radius)
+        if self.dim == 2 and r > 0:
+            return self._cells_in_disk(float(centre[0]), float(centre[1]), r)
+        c = np.asarray(centre, dtype=float).reshape(self.dim)
+        if r <= 0:
+            found = self.find_cell(c)
+            return frozenset() if found is None else frozenset((found,))
+        r = r - self.ball_margin
+        if r <= 0:
+            return frozenset()
+        ranges = self._box_range(c - r, c + r)
+        if any(len(rg) == 0 for rg in ranges):
+            return frozenset()
+        lo, h = np.array(self.lo), np.array(self.h)
+        grids = np.stack(np.meshgrid(*ranges, indexing="ij"), -1).reshape(-1, self.dim)
+        blo = lo + grids * h
+        gap = np.maximum(np.maximum(blo - c, 0.0), c - (blo + h))
+        near = grids[(gap * gap).sum(1) < r * r]
+        if near.shape[0] == 0:
+            return frozenset()
+        boxes = np.ravel_multi_index(tuple(near.T), self.shape)
+        out = []
+        for cid in self._cells_of_boxes(boxes):
+            if cid not in self.pieces or self._piece_distance(cid, c) < r:
+                out.append(cid)
+        return frozenset(out)
+
+    def _cells_in_disk(self, cx: float, cy: float, r: float) -> frozenset[int]:
+        """2-D fast path of :meth:`cells_in_ball` (plain float arithmetic, no temporary arrays)."""
+        (x0, y0), (hx, hy), (nx_, ny_) = self.lo, self.h, self.shape
+        i0 = max(math.floor((cx - r - x0) / hx), 0)
+        i1 = min(math.floor((cx + r - x0) / hx), nx_ - 1)
+        j0 = max(math.floor((cy - r - y0) / hy), 0)
+        j1 = min(math.floor((cy + r - y0) / hy), ny_ - 1)
+        r = r - self.ball_margin
+        if r <= 0:
+            return frozenset()
+        r2 = r * r
+        if i0 == 0 and j0 == 0 and i1 == nx_ - 1 and j1 == ny_ - 1 and max(
+            abs(cx - x0), abs(x0 + nx_ * hx - cx)
+        ) ** 2 + max(abs(cy - y0), abs(y0 + ny_ * hy - cy)) ** 2 < r2:  # the disk holds the whole grid: every cell
+            everything = self.__dict__.get("_all_cells")
+            if everything is None:
+                everything = frozenset(range(self.n_cells))
+                object.__setattr__(self, "_all_cells", everything)
+            return everything
+        if (i1 - i0 + 1) * (j1 - j0 + 1) > 256:  # a large disk (over-approximations): numpy over its boxes
+            return self._cells_in_large_disk(cx, cy, r, i0, i1, j0, j1)
+        lists = self.__dict__.get("_box_lists")
+        if lists is None:  # plain Python lists: indexing a numpy array per box costs more than the arithmetic
+            lists = (self.box_start.tolist(), self.box_count.tolist())
+            object.__setattr__(self, "_box_lists", lists)
+        starts, counts = lists
+        pieces = self.pieces
+        out = []
+        pt = None
+        for i in range(i0, i1 + 1):
+            bx = x0 + i * hx
+            dx = bx - cx if bx > cx else (cx - bx - hx if cx > bx + hx else 0.0)
+            rest = r2 - dx * dx
+            if rest <= 0:
+                continue
+            base = i * ny_
+            for j in range(j0, j1 + 1):
+                by = y0 + j * hy
+                dy = by - cy if by > cy else (cy - by - hy if cy > by + hy else 0.0)
+                if dy * dy >= rest:
+                    continue
+                b = base + j
+                n = counts[b]
+                if n == 0:
+                    continue
+                s = starts[b]
+                if n == 1 and s not in pieces:
+                    out.append(s)
+                    continue
+                # a box whose farthest corner is inside the disk: every piece of it meets the disk
+                fx = max(cx - bx, bx + hx - cx)
+                fy = max(cy - by, by + hy - cy)
+                if fx * fx + fy * fy < r2:
+                    out.extend(range(s, s + n))
+                    continue
+                if pt is None:
+                    pt = Point(cx, cy)
+                for cid in range(s, s + n):
+                    if cid not in pieces or pieces[cid].distance(pt) < r:
+                        out.append(cid)
+        return frozenset(out)
+
+    def cells_in_disks(self, centres: np.ndarray, radius: float) -> frozenset[int]:
+        """The union of :meth:`cells_in_ball` over many centres with one radius (2-D), computed at once.
+
+        Parameters
+        ----------
+        centres : array of shape (m, 2)
+            The disks' centres.
+        radius : float
+            Their common radius (> 0).
+
+        Returns
+        -------
+        frozenset of int
+            Every cell meeting some disk, by the rule of :meth:`cells_in_ball`.
+
+        Examples
+        --------
+        >>> from mitlplan.abstraction import decompose
+        >>> dec = decompose([(0, 4), (0, 2)], cell_size=1)
+        >>> sorted(dec.cells_in_disks(np.array([[0.5, 0.5], [3.5, 1.5]]), 0.5))
+        [0, 7]
+        """
+        pts = np.asarray(centres, dtype=float).reshape(-1, self.dim)
+        if self.dim != 2 or float(radius) <= 0 or len(pts) <= 1:
+            return frozenset().union(*(self.cells_in_ball(p, radius) for p in pts))
+        (x0, y0), (hx, hy), (nx_, ny_) = self.lo, self.h, self.shape
+        full = float(radius)  # the window from the radius before the margin, as in _cells_in_disk
+        i0 = max(math.floor((pts[:, 0].min() - full - x0) / hx), 0)
+        i1 = min(math.floor((pts[:, 0].max() + full - x0) / hx), nx_ - 1)
+        j0 = max(math.floor((pts[:, 1].min() - full - y0) / hy), 0)
+        j1 = min(math.floor((pts[:, 1].max() + full - y0) / hy), ny_ - 1)
+        r = full - self.ball_margin
+        if r <= 0:
+            return frozenset()
+        return self._disks_union(pts, r, i0, i1, j0, j1)
+
+    def _disks_union(self, pts: np.ndarray, r: float, i0: int, i1: int, j0: int, j1: int) -> frozenset[int]:
+        """Cells of the box window ``[i0, i1] x [j0, j1]`` meeting a disk of radius ``r`` (margin already taken)
+        around some point of ``pts``, vectorised over boxes and points; cut boxes check each piece exactly."""
+        if i1 < i0 or j1 < j0:  # the window misses the grid
+            return frozenset()
+        (x0, y0), (hx, hy), (_nx, ny_) = self.lo, self.h, self.shape
+        ii, jj = np.arange(i0, i1 + 1), np.arange(j0, j1 + 1)
+        bx, by = x0 + ii * hx, y0 + jj * hy
+        near = np.zeros((len(ii), len(jj)), dtype=bool)
+        chunk = max(1, (1 << 22) // (len(ii) * len(jj)))
+        for k in range(0, len(pts), chunk):  # box-to-centre distances, a block of centres at a time
+            cx, cy = pts[k : k + chunk, 0], pts[k : k + chunk, 1]
+            dx = _gap(bx[:, None], cx[None, :], hx)
+            dy = _gap(by[:, None], cy[None, :], hy)
+            # dy^2 < r^2 - dx^2, rounded exactly as the box loop of _cells_in_disk compares
+            near |= (dy[None, :, :] * dy[None, :, :] < (r * r - dx * dx)[:, None, :]).any(axis=2)
+        boxes = (ii[:, None] * ny_ + jj[None, :])[near]
+        counts, starts = self.box_count[boxes], self.box_start[boxes]
+        plain = (counts == 1) & ~self._piece_mask()[np.minimum(starts, self.n_cells - 1)]
+        out = starts[plain].tolist()
+        for b, st, n in zip(boxes[~plain & (counts > 0)].tolist(), starts[~plain & (counts > 0)].tolist(),
+                            counts[~plain & (counts > 0)].tolist(), strict=True):  # fmt: skip
+            i, j = divmod(b, ny_)
+            gx = _gap(x0 + i * hx, pts[:, 0], hx)
+            gy = _gap(y0 + j * hy, pts[:, 1], hy)
+            close = pts[gy * gy < r * r - gx * gx]  # the centres whose disk meets this (cut) box
+            points = shapely.points(close)
+            for cid in range(st, st + n):
+                if cid not in self.pieces or bool((shapely.distance(self.pieces[cid], points) < r).any()):
+                    out.append(cid)
+        return frozenset(out)
+
+    def _piece_mask(self) -> np.ndarray:
+        found = self.__dict__.get("_is_piece")
+        if found is None:
+            found = np.zeros(self.n_cells, dtype=bool)
+            found[list(self.pieces)] = True
+            object.__setattr__(self, "_is_piece", found)
+        return found
+
+    def _cells_in_large_disk(self, cx: float, cy: float, r: float, i0: int, i1: int, j0: int, j1: int):
+        """:meth:`_cells_in_disk` over a window of many boxes, vectorised (``r`` already reduced by the margin)."""
+        return self._disks_union(np.array([[cx, cy]]), r, i0, i1, j0, j1)
+
+    def cells_on_segment(self, p: Sequence[float], q: Sequence[float]) -> tuple[int, ...]:
+        """The cells whose closure meets the segment ``[p, q]``, in the order the segment reaches them.
+
+        Parameters
+        ----------
+        p, q : sequence of float
+            The end points.
+
+        Returns
+        -------
+        tuple of int
+            Cell ids.
+
+        Examples
+        --------
+        >>> from mitlplan.abstraction import decompose
+        >>> decompose([(0, 4), (0, 2)], cell_size=1).cells_on_segment((0.5, 0.5), (3.5, 0.5))
+        (0, 2, 4, 6)
+        """
+        a = np.asarray(p, dtype=float).reshape(self.dim)
+        b = np.asarray(q, dtype=float).reshape(self.dim)
+        d = b - a
+        ranges = self._box_range(np.minimum(a, b), np.maximum(a, b))
+        if any(len(rg) == 0 for rg in ranges):
+            return ()
+        lo, h = np.array(self.lo), np.array(self.h)
+        grids = np.stack(np.meshgrid(*ranges, indexing="ij"), -1).reshape(-1, self.dim)
+        entries: list[tuple[float, int]] = []
+        eps = 1e-12 * max(self.h)
+        line = None
+        for g in grids:
+            blo = lo + g * h
+            hit = _slab(a, d, blo, blo + h, eps)
+            if hit is None:
+                continue
+            bidx = int(np.ravel_multi_index(tuple(int(v) for v in g), self.shape))
+            s, n = int(self.box_start[bidx]), int(self.box_count[bidx])
+            for cid in range(s, s + n):
+                piece = self.pieces.get(cid)
+                if piece is None:
+                    entries.append((hit, cid))
+                elif isinstance(piece, Polygon):
+                    if line is None:
+                        line = shapely.LineString([a, b]) if np.any(d != 0) else Point(a)
+                    inter = line.intersection(piece)
+                    if not inter.is_empty:
+                        coords = shapely.get_coordinates(inter)
+                        ts = (coords - a) @ d / float(d @ d) if np.any(d != 0) else np.zeros(1)
+                        entries.append((float(ts.min()), cid))
+                else:
+                    t = _slab(a, d, np.array([iv[0] for iv in piece]), np.array([iv[1] for iv in piece]), eps)
+                    if t is not None:
+                        entries.append((t, cid))
+        entries.sort()
+        seen: dict[int, None] = {}
+        for _, cid in entries:
+            seen.setdefault(cid, None)
+        return tuple(seen)
+
+
+def _gap(lo, c, h):
+    """Distance along one axis from ``c`` to the box side ``[lo, lo + h]``, rounded exactly as
+    ``Decomposition._cells_in_disk`` computes it (so batched and single disk queries decide ties alike)."""
+    return np.where(lo > c, lo - c, np.where(c > lo + h, c - lo - h, 0.0))
+
+
+def _slab(a: np.ndarray, d: np.ndarray, lo: np.ndarray, hi: np.ndarray, eps: float) -> float | None:
+    """Entry parameter ``t`` of the segment ``a + t d, t in [0, 1]`` into the closed box ``[lo, hi]`` (or None)."""
+    t0, t1 = 0.0, 1.0
+    for ax in range(a.shape[0]):
+        if abs(d[ax]) < 1e-300:
+            if not lo[ax] - eps <= a[ax] <= hi[ax] + eps:
+                return None
+            continue
+        u0, u1 = sorted(((lo[ax] - a[ax]) / d[ax], (hi[ax] - a[ax]) / d[ax]))
+        t0, t1 = max(t0, u0), min(t1, u1)
+    return t0 if t0 <= t1 + 1e-12 else None
