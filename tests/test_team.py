@@ -202,8 +202,13 @@ def test_centralized_is_complete_and_optimal(case):
         assert (other.run is not None) == (expected is not None)
         if other.run is not None:
             assert consistency_violations(model, other.run) == []
+    _check_optimal(model, formulas, horizon, outcome, expected)
+
+
+def _check_optimal(model, formulas, horizon, outcome, expected):
+    """``outcome`` proves infeasibility when ``expected`` is None, else is a consistent run of that cost."""
     if expected is None:
-        assert outcome.proven_infeasible
+        assert outcome.run is None and outcome.proven_infeasible
         return
     run = outcome.run
     assert run.steps == horizon and run.cells[0] == model.initial
@@ -211,6 +216,60 @@ def test_centralized_is_complete_and_optimal(case):
     for i, phi in enumerate(formulas):
         assert holds(phi, TimedWord.finite(_word(model, i, run.agent(i))))
     assert _cost(model, formulas, run, horizon) == expected
+
+
+@settings(max_examples=60, deadline=None)
+@given(line_problems())
+def test_both_centralized_searches_are_complete_and_optimal(case):
+    """The batched search (numpy, default) and the node-by-node A* find the brute-force optimum, or prove that none
+    exists, on the same random problems."""
+    from mitlplan.automata.alternating import FormulaAutomaton
+    from mitlplan.team.centralized import centralized
+    from mitlplan.wts.search import Budget
+
+    model, formulas, horizon = case
+    expected = _brute_force(model, formulas, horizon)
+    for search in ("batched", "astar"):
+        automata = [FormulaAutomaton(phi, scale=1) for phi in formulas]
+        outcome = centralized(model, automata, horizon=horizon, budget=Budget(None, None), search=search)
+        assert outcome.stats["search"] == search
+        _check_optimal(model, formulas, horizon, outcome, expected)
+
+
+@settings(max_examples=200, deadline=None)
+@given(st.lists(st.integers(1, 40), min_size=1, max_size=12).flatmap(
+    lambda widths: st.tuples(st.just(widths), st.lists(st.tuples(*(st.integers(0, (1 << w) - 1) for w in widths)),
+                                                         min_size=1, max_size=30))))  # fmt: skip
+def test_batched_search_keys_are_exact(case):
+    """Packed row keys are equal exactly when the rows are (whatever the widths and the number of words)."""
+    import numpy as np
+
+    from mitlplan.team.batched import _Keys
+
+    widths, rows = case
+    keys = _Keys(widths)(np.array(rows, dtype=np.int64).reshape(len(rows), len(widths)))
+    for a, ka in zip(rows, keys, strict=True):
+        for b, kb in zip(rows, keys, strict=True):
+            assert (ka == kb) == (a == b)
+
+
+def test_batched_search_declines_cells_outside_the_reachable_sets():
+    """A model whose exact ``Post`` leaves its own over-approximation breaks the batched search's key widths: it
+    declines, and the node-by-node A* answers instead."""
+    from mitlplan.automata.alternating import FormulaAutomaton
+    from mitlplan.team.centralized import centralized
+    from mitlplan.wts.search import Budget
+
+    def post(i, cell, specs):
+        if any(isinstance(s, frozenset) for s in specs):
+            return frozenset({cell})  # an (invalid) over-approximation: only staying put
+        return frozenset({cell, cell + 1})
+
+    model = TeamModel(("a", "b"), ((1,), (0,)), (0, 0), Fraction(1), post, lambda i, c: frozenset())
+    automata = [FormulaAutomaton(parse_mitl("true"), scale=1)] * 2
+    outcome = centralized(model, automata, horizon=2, budget=Budget(None, None))
+    assert outcome.stats["search"] == "astar" and "cells" in outcome.stats["batched_declined"]
+    assert outcome.run is not None and outcome.run.steps == 2
 
 
 # ------------------------------------------------------------------------------------- command line

@@ -15,6 +15,7 @@ from fractions import Fraction  # noqa: F401 - used by the doctests
 
 from ..automata.alternating import FormulaAutomaton  # noqa: F401 - used by the doctests
 from ..wts.search import Budget, lasso_search
+from .batched import Declined, batched_search
 from .synthesis import JointRun, SynthesisOutcome, TeamModel, _AgentContext, reachable_cells  # noqa: F401
 
 
@@ -117,13 +118,15 @@ def _cost_to_go(model, i, automaton, *, horizon, reach, budget):
     return h
 
 
-def centralized(model, automata, *, horizon, budget, reach=None) -> SynthesisOutcome:
+def centralized(model, automata, *, horizon, budget, reach=None, search: str = "batched") -> SynthesisOutcome:
     """Step 4: the joint product explored on the fly; exhausting it proves infeasibility.
 
     Finite horizons use A* with operator decomposition (agents move one at a time within a joint step): the
     heuristic is the sum of each agent's exact cost-to-go in its individual, over-approximated model (a relaxation
     of the joint one, hence admissible); moves from which some agent cannot finish are pruned, which is sound for
-    the same reason.
+    the same reason. ``search="batched"`` (default) runs it vectorised over batches of nodes with partial
+    expansion (:mod:`mitlplan.team.batched`); ``search="astar"`` node by node. Both return an optimal joint run
+    (possibly different ones of equal cost).
 
     Parameters
     ----------
@@ -137,6 +140,8 @@ def centralized(model, automata, *, horizon, budget, reach=None) -> SynthesisOut
         The search budget.
     reach : list, optional
         Precomputed :func:`reachable_cells`.
+    search : str, optional
+        ``"batched"`` (default) or ``"astar"``, for finite horizons.
 
     Returns
     -------
@@ -157,21 +162,36 @@ def centralized(model, automata, *, horizon, budget, reach=None) -> SynthesisOut
     >>> automata = [FormulaAutomaton(parse_mitl(f), scale=1) for f in ("F[0,3] goal", "G goal")]
     >>> centralized(model, automata, horizon=3, budget=Budget(None, None)).run.cells
     ((0, 3), (1, 3), (2, 3), (3, 3))
+    >>> centralized(model, automata, horizon=3, budget=Budget(None, None), search="astar").run.cells
+    ((0, 3), (1, 3), (2, 3), (3, 3))
     """
+    if search not in ("batched", "astar"):
+        raise ValueError(f"search must be 'batched' or 'astar', got {search!r}")
     product = _JointProduct(model, automata, horizon=horizon, budget=budget)
     method = "centralized product (step 4)"
     if horizon is not None:
         reach = reach if reach is not None else reachable_cells(model, horizon, budget=budget)
         heuristics = [_cost_to_go(model, i, aut, horizon=horizon, reach=reach, budget=budget)
                       for i, aut in enumerate(automata)]  # fmt: skip
+        stats: dict = {"search": search}
+        if search == "batched":
+            try:
+                cells = batched_search(model, automata, heuristics, horizon=horizon, delay=product.delay,
+                                       budget=budget, reach=reach, stats=stats)  # fmt: skip
+            except Declined as why:
+                stats = {"search": "astar", "batched_declined": str(why)}  # node by node below
+            else:
+                if cells is None:
+                    return SynthesisOutcome(None, method, proven_infeasible=True, stats=stats)
+                return SynthesisOutcome(JointRun(tuple(cells)), method, stats=stats)
 
         successors, estimate = _operator_decomposition(model, automata, heuristics, horizon, product.delay)
         found = _astar(list(product.initial()), successors, estimate, budget,
                        goal=lambda node: len(node) == 3 and node[2] == horizon and all(
                            aut.is_final(c) for aut, c in zip(automata, node[1], strict=True)))  # fmt: skip
         if found is None:
-            return SynthesisOutcome(None, method, proven_infeasible=True)
-        return SynthesisOutcome(JointRun(tuple(n[0] for n in found if len(n) == 3)), method)
+            return SynthesisOutcome(None, method, proven_infeasible=True, stats=stats)
+        return SynthesisOutcome(JointRun(tuple(n[0] for n in found if len(n) == 3)), method, stats=stats)
     found = lasso_search(list(product.initial()), product.successors, lambda n: not n[2], budget,
                          min_weight=product.delay)  # fmt: skip
     if found is None:

@@ -373,6 +373,44 @@ class Budget:
         if self.timeout is not None and time.perf_counter() - self.start > self.timeout:
             raise SearchBudgetExceeded(f"search exceeded timeout={self.timeout} s", stats=self.stats())
 
+    def _over_states(self) -> None:
+        raise SearchBudgetExceeded(f"search exceeded max_states={self.max_states} product states", stats=self.stats())
+
+    def count_states(self, m: int) -> None:
+        """Count ``m`` expanded product states at once (a batch of a vectorised search), checking the budget.
+
+        Parameters
+        ----------
+        m : int
+            How many states.
+
+        Returns
+        -------
+        None
+
+        Raises
+        ------
+        SearchBudgetExceeded
+            When ``max_states`` is exceeded or ``timeout`` has passed.
+
+        Examples
+        --------
+        >>> budget = Budget(max_states=10, timeout=None)
+        >>> budget.count_states(7); budget.states
+        7
+        >>> budget.count_states(7)
+        Traceback (most recent call last):
+        ...
+        mitlplan.errors.SearchBudgetExceeded: search exceeded max_states=10 product states
+        """
+        before = self.states
+        self.states += m
+        if self.max_states is not None and self.states > self.max_states:
+            self._over_states()
+        self.check_time()
+        if self.progress is not None and self.states // 4096 > before // 4096:
+            self.progress(self.stats())
+
     def count_state(self) -> None:
         """Count one expanded product state, checking the budget.
 
@@ -395,9 +433,7 @@ class Budget:
         """
         self.states += 1
         if self.max_states is not None and self.states > self.max_states:
-            raise SearchBudgetExceeded(
-                f"search exceeded max_states={self.max_states} product states", stats=self.stats()
-            )
+            self._over_states()
         if self.states % 256 == 0:
             self.check_time()
             if self.progress is not None and self.states % 4096 == 0:

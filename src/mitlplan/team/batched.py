@@ -1,0 +1,346 @@
+"""Step 4 for finite horizons, vectorised: A* with operator decomposition over batches of ``T_p ⊗ A_p`` nodes.
+
+The same search as the node-by-node A* of :mod:`mitlplan.team.centralized` -- the same joint and intermediate
+nodes, cost and admissible, consistent estimate (the sum of each agent's exact cost-to-go alone in its
+over-approximated model) -- with the nodes handled in batches held as integer arrays:
+
+* **Rows.** A node is a row: every agent's cell and automaton configuration at the joint node (interned as
+  integers), then the choices ``(target, next configuration)`` of the agents that already moved within the
+  step. A joint step is taken one agent at a time (operator decomposition, Standley 2010): the node at *level*
+  ``k n + j`` (step ``k``, agent ``j`` next) has one successor per move of agent ``j``, and after the last agent
+  the choices become the joint node of step ``k + 1``. So a joint node is expanded into ``sum_j |moves_j|``
+  intermediate nodes instead of ``prod_j |moves_j|`` successors, and the plateaus of equal ``f`` are entered one
+  agent at a time.
+* **Agent moves.** Agent ``j``'s moves depend only on its own cell and configuration and its neighbours' cells
+  (``Post_j`` of Def. indiv_WTS, then the automaton's step on the target's label); they are computed once per
+  distinct such key and step and gathered for a whole batch with ``np.repeat``.
+* **Open list** as buckets by ``(f, level)``: the least ``f`` first and, among equal ``f``, the deepest level
+  first (A*'s tie-breaking towards the last layer); a batch is up to ``batch`` nodes of one bucket. With a
+  consistent estimate, nodes of equal ``f`` can be expanded in any order, so the first node of the last layer
+  taken from the open list ends an optimal joint run, and an open list that runs dry proves infeasibility.
+* **Duplicates.** Joint nodes are deduplicated per step by exact integer keys (the row's fields packed into
+  fixed-width words: :class:`_Keys`), keeping the least ``g``; intermediate nodes cannot repeat (each has one
+  parent).
+
+Expanding a batch costs a few numpy calls plus one dictionary operation per joint node, instead of the
+node-by-node search's tuples, heap operations and estimate calls per node.
+"""
+
+from __future__ import annotations
+
+import itertools
+
+import numpy as np
+
+from ..wts.search import Budget
+
+_INF = float("inf")
+
+
+class _Interned:
+    """Cells and per-agent automaton configurations as consecutive integers (with each configuration's weight)."""
+
+    def __init__(self, automata) -> None:
+        self.automata = automata
+        self.cell_id: dict = {}
+        self.cells: list = []
+        self.config_id: list[dict] = [{} for _ in automata]
+        self.configs: list[list] = [[] for _ in automata]
+        self.weights: list[list[int]] = [[] for _ in automata]  # 0: final configuration (nothing pending), else 1
+
+    def cell(self, cell) -> int:
+        found = self.cell_id.get(cell)
+        if found is None:
+            found = self.cell_id[cell] = len(self.cells)
+            self.cells.append(cell)
+        return found
+
+    def config(self, i: int, config) -> int:
+        ids = self.config_id[i]
+        found = ids.get(config)
+        if found is None:
+            found = ids[config] = len(self.configs[i])
+            self.configs[i].append(config)
+            self.weights[i].append(0 if self.automata[i].is_final(config) else 1)
+        return found
+
+
+def _first_rows(rows: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+    """Index of the first occurrence of each distinct row, and for every row the position of its distinct row."""
+    packed = np.ascontiguousarray(rows)
+    keys = packed.view(np.dtype((np.void, packed.dtype.itemsize * packed.shape[1]))).ravel()
+    _unique, first, inverse = np.unique(keys, return_index=True, return_inverse=True)
+    return first, inverse.ravel()
+
+
+class Declined(Exception):
+    """The batched search cannot key this product exactly (more cells or configurations than its key widths)."""
+
+
+_CONFIG_BITS = 20  # at most 2**20 automaton configurations per agent
+
+
+class _Keys:
+    """Exact integer keys of joint rows: columns packed in fixed widths into words of at most 62 bits."""
+
+    def __init__(self, widths: list[int]) -> None:
+        self.limits = [1 << w for w in widths]
+        self.words: list[list[tuple[int, int]]] = []
+        current: list[tuple[int, int]] = []
+        used = 0
+        for col, w in enumerate(widths):
+            if used + w > 62 and current:
+                self.words.append(current)
+                current, used = [], 0
+            current.append((col, used))
+            used += w
+        self.words.append(current)
+
+    def __call__(self, rows: np.ndarray) -> list[int]:
+        parts = []
+        for word in self.words:
+            acc = np.zeros(len(rows), dtype=np.int64)
+            for col, shift in word:
+                acc |= rows[:, col] << shift
+            parts.append(acc.tolist())
+        out = parts[0]
+        for more in parts[1:]:
+            out = [(a << 62) | b for a, b in zip(out, more, strict=True)]
+        return out
+
+
+class _Moves:
+    """Each agent's moves per (step, own cell, neighbour cells, configuration), as flat arrays per batch."""
+
+    def __init__(self, model, heuristics, ids: _Interned, delay: int, max_cells: int) -> None:
+        self.model, self.heuristics, self.ids, self.delay = model, heuristics, ids, delay
+        self.max_cells = max_cells
+        self.cache: dict = {}
+        n = model.n_agents
+        self.columns = [[i, *model.neighbors[i], n + i] for i in range(n)]
+
+    def of(self, i: int, k: int, key: tuple) -> tuple[list, list, list]:
+        """Targets, next configurations and their cost-to-go (moves that cannot finish left out)."""
+        found = self.cache.get((i, k, key))
+        if found is None:
+            ids, model = self.ids, self.model
+            aut, h = ids.automata[i], self.heuristics[i]
+            config = ids.configs[i][key[-1]]
+            specs = tuple(ids.cells[c] for c in key[1:-1])
+            targets, nexts, values = [], [], []
+            for target in sorted(model.post(i, ids.cells[key[0]], specs)):
+                for nxt in aut.successors(config, self.delay, model.label(i, target)):
+                    value = h(((target, k + 1), nxt))
+                    if value < _INF:
+                        targets.append(ids.cell(target))
+                        nexts.append(ids.config(i, nxt))
+                        values.append(int(value))
+            if len(ids.cells) > self.max_cells or len(ids.configs[i]) > 1 << _CONFIG_BITS:
+                raise Declined(f"more than {self.max_cells} cells or 2**{_CONFIG_BITS} configurations")
+            found = self.cache[(i, k, key)] = (targets, nexts, values)
+        return found
+
+    def table(self, rows: np.ndarray, i: int, k: int):
+        """Per row: start and count of agent ``i``'s moves in the returned flat arrays (targets, nexts, values)."""
+        cols = self.columns[i]
+        local = rows[:, cols]
+        first, inverse = _first_rows(local)
+        starts, counts, targets, nexts, values = [], [], [], [], []
+        offset = 0
+        for key in map(tuple, local[first].tolist()):
+            t, q, v = self.of(i, k, key)
+            starts.append(offset)
+            counts.append(len(t))
+            offset += len(t)
+            targets += t
+            nexts += q
+            values += v
+        arr = np.asarray
+        return (arr(starts, dtype=np.int64)[inverse], arr(counts, dtype=np.int64)[inverse],
+                arr(targets, dtype=np.int64), arr(nexts, dtype=np.int64), arr(values, dtype=np.int64))  # fmt: skip
+
+
+class _Store:
+    """Every generated node per step (rows, parent index in the previous step's store), for the path back."""
+
+    def __init__(self, horizon: int) -> None:
+        self.rows: list[list[np.ndarray]] = [[] for _ in range(horizon + 1)]
+        self.parents: list[list[np.ndarray]] = [[] for _ in range(horizon + 1)]
+        self.size = [0] * (horizon + 1)
+
+    def add(self, k: int, rows: np.ndarray, parents: np.ndarray) -> np.ndarray:
+        start = self.size[k]
+        self.rows[k].append(rows)
+        self.parents[k].append(parents)
+        self.size[k] += len(rows)
+        return np.arange(start, start + len(rows), dtype=np.int64)
+
+    def path(self, k: int, index: int, n: int, cells: list) -> list[tuple]:
+        rows = [np.concatenate(r) if r else None for r in self.rows[: k + 1]]
+        parents = [np.concatenate(p) if p else None for p in self.parents[: k + 1]]
+        out = []
+        for step in range(k, -1, -1):
+            out.append(tuple(cells[c] for c in rows[step][index, :n].tolist()))
+            index = int(parents[step][index])
+        return list(reversed(out))
+
+
+def batched_search(model, automata, heuristics, *, horizon: int, delay: int, budget: Budget, reach,
+                   batch: int = 1024, stats: dict | None = None):  # fmt: skip
+    """An optimal joint run of exactly ``horizon`` steps, or ``None`` when none exists (the product is exhausted).
+
+    The cost is that of :func:`mitlplan.team.centralized.centralized`: per step, the number of agents with a
+    pending obligation.
+
+    Parameters
+    ----------
+    model : TeamModel
+        The model.
+    automata : sequence of FormulaAutomaton
+        One per agent.
+    heuristics : sequence of callable
+        ``h(((cell, k), configuration))``: each agent's exact cost-to-go alone (``inf``: it cannot finish).
+    horizon : int
+        The number of steps.
+    delay : int
+        Ticks per step.
+    budget : Budget
+        Counts every node expanded (joint and intermediate, as the node-by-node A* does).
+    reach : list of list of frozenset
+        :func:`~mitlplan.team.synthesis.reachable_cells`: every cell a joint node can hold is in it.
+    batch : int, optional
+        Most nodes expanded together.
+    stats : dict, optional
+        Filled with ``batches`` and (when found) ``cost``.
+
+    Returns
+    -------
+    list of tuple or None
+        The joint cells per step (``horizon + 1`` tuples).
+
+    Raises
+    ------
+    SearchBudgetExceeded
+        When the budget is exceeded.
+    Declined
+        When a cell outside ``reach`` or more than ``2**20`` configurations of one agent show up (the caller
+        searches node by node instead).
+
+    Examples
+    --------
+    >>> from fractions import Fraction
+    >>> from mitlplan import parse_mitl
+    >>> from mitlplan.automata.alternating import FormulaAutomaton
+    >>> from mitlplan.team.synthesis import TeamModel, reachable_cells
+    >>> from mitlplan.team.centralized import _cost_to_go
+    >>> line = lambda i, c, specs: frozenset(x for x in (c - 1, c, c + 1) if 0 <= x <= 3)
+    >>> goal = lambda i, c: frozenset({"goal"}) if c == 3 else frozenset()
+    >>> model = TeamModel(("a", "b"), ((1,), (0,)), (0, 3), Fraction(1), line, goal)
+    >>> automata = [FormulaAutomaton(parse_mitl(f), scale=1) for f in ("F[0,3] goal", "G goal")]
+    >>> budget = Budget(None, None)
+    >>> reach = reachable_cells(model, 3)
+    >>> hs = [_cost_to_go(model, i, a, horizon=3, reach=reach, budget=budget) for i, a in enumerate(automata)]
+    >>> batched_search(model, automata, hs, horizon=3, delay=1, budget=budget, reach=reach)
+    [(0, 3), (1, 3), (2, 3), (3, 3)]
+    """
+    n = model.n_agents
+    stats = stats if stats is not None else {}
+    stats["batches"] = 0
+    ids = _Interned(automata)
+    universe = sorted(frozenset().union(*(s for agent in reach for s in agent)), key=repr)
+    for cell in universe:
+        ids.cell(cell)
+    moves = _Moves(model, heuristics, ids, delay, len(universe))
+    keys = _Keys([max(1, len(universe).bit_length())] * n + [_CONFIG_BITS] * n)
+    store = _Store(horizon)
+    best: list[dict] = [{} for _ in range(horizon + 1)]  # joint row -> least g generated
+    closed: list[set] = [set() for _ in range(horizon + 1)]
+    # open list: f -> level (k n + j: step k, agent j moves next) -> chunks of (rows, g, hold, hnew, store index);
+    # a row is the joint node's cells and configurations, then the choices of agents 0 .. j-1 (-1 after them)
+    open_: dict[int, dict[int, list]] = {}
+
+    def push(f_values: np.ndarray, level: int, *arrays) -> None:
+        for f in np.unique(f_values).tolist():
+            pick = f_values == f
+            open_.setdefault(f, {}).setdefault(level, []).append(tuple(a[pick] for a in arrays))
+
+    rows0, h0 = [], []
+    for configs in itertools.product(*(aut.initial(model.label(i, model.initial[i]))
+                                       for i, aut in enumerate(automata))):  # fmt: skip
+        values = [h(((model.initial[i], 0), c)) for i, (h, c) in enumerate(zip(heuristics, configs, strict=True))]
+        if _INF in values:
+            continue
+        row = [ids.cell(c) for c in model.initial] + [ids.config(i, c) for i, c in enumerate(configs)]
+        key = keys(np.array([row], dtype=np.int64))[0]
+        if key in best[0]:
+            continue
+        best[0][key] = 0
+        rows0.append(row + [-1] * (2 * n))
+        h0.append([int(v) for v in values])
+    if not rows0:
+        return None
+    rows = np.array(rows0, dtype=np.int64)
+    hold = np.array(h0, dtype=np.int64)
+    sid = store.add(0, rows[:, : 2 * n], np.full(len(rows), -1, dtype=np.int64))
+    push(hold.sum(axis=1), 0, rows, np.zeros(len(rows), np.int64), hold, np.zeros_like(hold), sid)
+    weight_tables: list[np.ndarray] = [np.zeros(0, np.int64)] * n
+
+    while open_:
+        F = min(open_)
+        by_level = open_[F]
+        level = max(by_level)  # the deepest first: towards the last layer
+        chunks = by_level.pop(level)
+        if not by_level:
+            del open_[F]
+        rows, g, hold, hnew, sid = (np.concatenate(parts) for parts in zip(*chunks, strict=True))
+        if len(rows) > batch:
+            by_level = open_.setdefault(F, {})
+            by_level[level] = [tuple(a[batch:] for a in (rows, g, hold, hnew, sid))]
+            rows, g, hold, hnew, sid = rows[:batch], g[:batch], hold[:batch], hnew[:batch], sid[:batch]
+        k, j = divmod(level, n)
+        if j == 0:  # joint nodes: drop stale copies (a cheaper one exists) and nodes already expanded
+            keep = np.zeros(len(rows), dtype=bool)
+            best_k, closed_k = best[k], closed[k]
+            for r, (key, gv) in enumerate(zip(keys(rows), g.tolist(), strict=True)):
+                if gv > best_k[key] or key in closed_k:
+                    continue
+                closed_k.add(key)
+                keep[r] = True
+            if not keep.all():
+                rows, g, hold, hnew, sid = rows[keep], g[keep], hold[keep], hnew[keep], sid[keep]
+            if not len(rows):
+                continue
+        budget.count_states(len(rows))
+        stats["batches"] += 1
+        if k == horizon:  # every last-layer node is final (h = 0) and F = g is the least open value
+            stats["cost"] = int(g[0])
+            return store.path(k, int(sid[0]), n, ids.cells)
+        # agent j's moves from each node's joint cells and its configuration
+        starts, counts, targets, nexts, values = moves.table(rows[:, : 2 * n], j, k)
+        if len(weight_tables[j]) != len(ids.weights[j]):
+            weight_tables[j] = np.asarray(ids.weights[j], dtype=np.int64)
+        pick = np.repeat(np.arange(len(rows)), counts)
+        move = starts[pick] + (np.arange(len(pick)) - np.repeat(np.cumsum(counts) - counts, counts))
+        rows, g, hold, hnew, sid = rows[pick], g[pick], hold[pick], hnew[pick], sid[pick]
+        f = F + weight_tables[j][rows[:, n + j]] + values[move] - hold[:, j]
+        g = g + weight_tables[j][rows[:, n + j]]
+        rows[:, 2 * n + j], rows[:, 3 * n + j], hnew[:, j] = targets[move], nexts[move], values[move]
+        budget.edges += len(rows)
+        if j + 1 < n:
+            push(f, level + 1, rows, g, hold, hnew, sid)
+            continue
+        # the joint step is complete: new joint nodes at step k + 1
+        joint = rows[:, 2 * n :]
+        keep = np.zeros(len(joint), dtype=bool)
+        best_next = best[k + 1]
+        for r, (key, gv) in enumerate(zip(keys(joint), g.tolist(), strict=True)):
+            if best_next.get(key, _INF) <= gv:
+                continue
+            best_next[key] = gv
+            keep[r] = True
+        if keep.any():
+            joint, g, hnew, sid, f = joint[keep], g[keep], hnew[keep], sid[keep], f[keep]
+            child_sid = store.add(k + 1, joint, sid)
+            child = np.concatenate([joint, np.full_like(joint, -1)], axis=1)
+            push(f, level + 1, child, g, hnew, np.zeros_like(hnew), child_sid)
+    return None
