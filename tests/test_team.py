@@ -236,6 +236,36 @@ def test_both_centralized_searches_are_complete_and_optimal(case):
         _check_optimal(model, formulas, horizon, outcome, expected)
 
 
+@settings(max_examples=60, deadline=None)
+@given(line_problems())
+def test_cost_to_go_tables_equal_the_recursion(case):
+    """The estimate's backward induction in numpy gives the recursion's value on every reachable node."""
+    from mitlplan.automata.alternating import FormulaAutomaton
+    from mitlplan.team.centralized import _cost_to_go
+    from mitlplan.team.synthesis import reachable_cells
+    from mitlplan.wts.search import Budget
+
+    model, formulas, horizon = case
+    reach = reachable_cells(model, horizon)
+    for i, phi in enumerate(formulas):
+        aut = FormulaAutomaton(phi, scale=1)
+        fast, slow = (_cost_to_go(model, i, aut, horizon=horizon, reach=reach, budget=Budget(None, None), tables=t)
+                      for t in (True, False))  # fmt: skip
+        frontier = {((model.initial[i], 0), q) for q in aut.initial(model.label(i, model.initial[i]))}
+        seen = set()
+        while frontier:
+            node = frontier.pop()
+            seen.add(node)
+            assert fast(node) == slow(node), node
+            (cell, k), q = node
+            if k < horizon:
+                specs = tuple(reach[j][k] for j in model.neighbors[i])
+                for t in model.post(i, cell, specs):
+                    for q2 in aut.successors(q, 1, model.label(i, t)):
+                        if ((t, k + 1), q2) not in seen:
+                            frontier.add(((t, k + 1), q2))
+
+
 @settings(max_examples=200, deadline=None)
 @given(st.lists(st.integers(1, 40), min_size=1, max_size=12).flatmap(
     lambda widths: st.tuples(st.just(widths), st.lists(st.tuples(*(st.integers(0, (1 << w) - 1) for w in widths)),

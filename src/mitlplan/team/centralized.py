@@ -13,6 +13,8 @@ import heapq
 import itertools
 from fractions import Fraction  # noqa: F401 - used by the doctests
 
+import numpy as np
+
 from ..automata.alternating import FormulaAutomaton  # noqa: F401 - used by the doctests
 from ..wts.search import Budget, lasso_search
 from .batched import Declined, batched_search
@@ -93,17 +95,30 @@ class _JointProduct:
         )
 
 
-def _cost_to_go(model, i, automaton, *, horizon, reach, budget):
-    """Exact remaining cost of agent ``i`` alone in the over-approximated model: an admissible A* heuristic."""
+def _cost_to_go(model, i, automaton, *, horizon, reach, budget, tables: bool = True):
+    """Exact remaining cost of agent ``i`` alone in the over-approximated model: an admissible A* heuristic.
+
+    ``h(((cell, k), configuration))``; ``inf`` when the agent cannot finish. With ``tables`` (default) the values
+    over the reachable cells come from :func:`_cost_to_go_tables` (backward induction in numpy); anything else,
+    and everything when the tables decline, from the recursion over ``_AgentContext.successors``.
+    """
     ctx = _AgentContext(model, i, automaton, {}, reach, horizon, int(model.dt * automaton.scale))
     memo: dict = {}
     inf = float("inf")
+    table = _cost_to_go_tables(ctx, budget) if tables else None
 
     def h(node) -> float:
         found = memo.get(node)
         if found is not None:
             return found
-        (_cell, k), config = node
+        (cell, k), config = node
+        if table is not None:
+            cells, configs, values = table
+            c, q = cells[k].get(cell), configs.get(config)
+            if c is not None and q is not None:
+                value = values[k][c, q]
+                memo[node] = value
+                return value
         if len(memo) & 1023 == 0:
             budget.check_time()
         if k == horizon:
@@ -116,6 +131,104 @@ def _cost_to_go(model, i, automaton, *, horizon, reach, budget):
         return value
 
     return h
+
+
+def _target_indices(model, i, cells, specs, index) -> list[np.ndarray] | None:
+    """Per cell of ``cells``: the positions in ``index`` of its ``Post_i`` targets (None if one is missing)."""
+    if index and all(isinstance(c, (int, np.integer)) for c in index):
+        lookup = np.full(max(index) + 2, -1, dtype=np.int64)  # integer cells: one array lookup per cell
+        lookup[np.fromiter(index, dtype=np.int64, count=len(index))] = np.fromiter(index.values(), dtype=np.int64,
+                                                                                   count=len(index))  # fmt: skip
+        out = []
+        for c in cells:
+            post = model.post(i, c, specs)
+            ids = np.fromiter(post, dtype=np.int64, count=len(post))
+            ids = lookup[np.minimum(np.maximum(ids, -1), len(lookup) - 1)]  # -1: outside the reachable cells
+            if len(ids) and ids.min() < 0:
+                return None
+            out.append(ids)
+        return out
+    out = []
+    for c in cells:
+        ids = [index.get(t) for t in model.post(i, c, specs)]
+        if None in ids:
+            return None
+        out.append(np.asarray(ids, dtype=np.int64))
+    return out
+
+
+_TABLE_CONFIGS = 2048  # most automaton configurations for the tables of _cost_to_go_tables
+
+
+def _cost_to_go_tables(ctx: _AgentContext, budget):
+    """The recursion of :func:`_cost_to_go` solved backwards over every step at once (numpy), or None.
+
+    ``h_H(c, q) = 0`` if ``q`` is final, else ``inf``; ``h_k(c, q) = w(q) + min_{t in Post(c), q' in
+    succ(q, L(t))} h_{k+1}(t, q')`` over the agent's reachable cells ``reach[i][k]`` (the neighbours' reachable
+    sets as their cells) and every automaton configuration reachable under the agent's labels. Returns
+    ``(cell index per step, configuration index, value arrays per step)``; None when there are more than
+    ``_TABLE_CONFIGS`` configurations or a ``Post`` leaves the reachable cells (then the recursion answers).
+    """
+    model, i, aut, reach, horizon, delay = ctx.model, ctx.i, ctx.automaton, ctx.reach, ctx.horizon, ctx.delay
+    inf = float("inf")
+    cells = [sorted(reach[i][k], key=repr) for k in range(horizon + 1)]
+    index = [{c: n for n, c in enumerate(row)} for row in cells]
+    labels: dict = {}
+    for row in cells:
+        for c in row:
+            labels.setdefault(model.label(i, c), None)
+    label_list = list(labels)
+    label_of = [np.array([label_list.index(model.label(i, c)) for c in row], dtype=np.int64) for row in cells]
+    # configurations reachable under any of the agent's labels, with their successors per label
+    configs = list(dict.fromkeys(aut.initial(model.label(i, model.initial[i]))))
+    config_index = {q: n for n, q in enumerate(configs)}
+    succ: list[list[list[int]]] = []
+    done = 0
+    while done < len(configs):
+        if len(configs) > _TABLE_CONFIGS:
+            return None
+        row = []
+        for lab in label_list:
+            nxt = []
+            for q2 in aut.successors(configs[done], delay, lab):
+                if q2 not in config_index:
+                    config_index[q2] = len(configs)
+                    configs.append(q2)
+                nxt.append(config_index[q2])
+            row.append(nxt)
+        succ.append(row)
+        done += 1
+    Q = len(configs)
+    weight = np.array([0.0 if aut.is_final(q) else 1.0 for q in configs])
+    values = [None] * (horizon + 1)
+    values[horizon] = np.where(weight == 0, 0.0, inf)[None, :].repeat(len(cells[horizon]), axis=0)
+    for k in range(horizon - 1, -1, -1):
+        budget.check_time()
+        later = values[k + 1]
+        # best[t, q]: the least h_{k+1}(t, q') over the automaton's moves from q reading t's label
+        best = np.full((len(cells[k + 1]), Q), inf)
+        for lab in range(len(label_list)):
+            rows = np.flatnonzero(label_of[k + 1] == lab)
+            if not len(rows):
+                continue
+            block = later[rows]
+            for q in range(Q):
+                moves = succ[q][lab]
+                if moves:
+                    best[rows, q] = block[:, moves].min(axis=1)
+        specs = tuple(ctx.spec(j, k) for j in model.neighbors[i])
+        targets = _target_indices(model, i, cells[k], specs, index[k + 1])
+        if targets is None:
+            return None
+        sizes = np.array([len(t) for t in targets], dtype=np.int64)
+        now = np.full((len(cells[k]), Q), inf)
+        nonempty = sizes > 0
+        if nonempty.any():
+            gathered = best[np.concatenate(targets)]
+            starts = (np.cumsum(sizes) - sizes)[nonempty]
+            now[nonempty] = np.minimum.reduceat(gathered, starts, axis=0)
+        values[k] = now + weight[None, :]
+    return index, config_index, values
 
 
 def centralized(model, automata, *, horizon, budget, reach=None, search: str = "batched") -> SynthesisOutcome:
