@@ -274,13 +274,19 @@ def test_batched_search_keys_are_exact(case):
     """Packed row keys are equal exactly when the rows are (whatever the widths and the number of words)."""
     import numpy as np
 
-    from mitlplan.team.batched import _Keys
+    from mitlplan.team.batched import _cheapest_per_row, _Keys
 
     widths, rows = case
-    keys = _Keys(widths)(np.array(rows, dtype=np.int64).reshape(len(rows), len(widths)))
+    array = np.array(rows, dtype=np.int64).reshape(len(rows), len(widths))
+    keys = _Keys(widths)(array)
     for a, ka in zip(rows, keys, strict=True):
         for b, kb in zip(rows, keys, strict=True):
             assert (ka == kb) == (a == b)
+    g = np.arange(len(rows))[::-1].copy()
+    kept = _cheapest_per_row(_Keys(widths).words(array), g)
+    assert sorted({tuple(rows[r]) for r in kept}) == sorted(set(rows)) and len(kept) == len(set(rows))
+    for r in kept:  # the cheapest copy of its row
+        assert g[r] == min(g[s] for s in range(len(rows)) if rows[s] == rows[r])
 
 
 def test_batched_search_declines_cells_outside_the_reachable_sets():

@@ -35,6 +35,7 @@ import numpy as np
 from ..wts.search import Budget
 
 _INF = float("inf")
+_BIG = np.iinfo(np.int64).max
 
 
 class _Interned:
@@ -84,29 +85,44 @@ class _Keys:
     """Exact integer keys of joint rows: columns packed in fixed widths into words of at most 62 bits."""
 
     def __init__(self, widths: list[int]) -> None:
-        self.limits = [1 << w for w in widths]
-        self.words: list[list[tuple[int, int]]] = []
+        self.layout: list[list[tuple[int, int]]] = []
         current: list[tuple[int, int]] = []
         used = 0
         for col, w in enumerate(widths):
             if used + w > 62 and current:
-                self.words.append(current)
+                self.layout.append(current)
                 current, used = [], 0
             current.append((col, used))
             used += w
-        self.words.append(current)
+        self.layout.append(current)
 
-    def __call__(self, rows: np.ndarray) -> list[int]:
-        parts = []
-        for word in self.words:
-            acc = np.zeros(len(rows), dtype=np.int64)
+    def words(self, rows: np.ndarray) -> np.ndarray:
+        """The packed words of each row, shape ``(len(rows), number of words)``."""
+        words = np.zeros((len(rows), len(self.layout)), dtype=np.int64)
+        for w, word in enumerate(self.layout):
             for col, shift in word:
-                acc |= rows[:, col] << shift
-            parts.append(acc.tolist())
-        out = parts[0]
-        for more in parts[1:]:
-            out = [(a << 62) | b for a, b in zip(out, more, strict=True)]
-        return out
+                words[:, w] |= rows[:, col] << shift
+        return words
+
+    @staticmethod
+    def hashable(words: np.ndarray) -> list:
+        """A hashable exact key per row of ``words``: an int for one word, else the bytes of the words."""
+        if words.shape[1] == 1:
+            return words[:, 0].tolist()
+        return np.ascontiguousarray(words).view(np.dtype((np.void, 8 * words.shape[1]))).ravel().tolist()
+
+    def __call__(self, rows: np.ndarray) -> list:
+        return self.hashable(self.words(rows))
+
+
+def _cheapest_per_row(words: np.ndarray, g: np.ndarray) -> np.ndarray:
+    """Indices (sorted) of one row per distinct row of ``words``: a copy with the least ``g``."""
+    order = np.lexsort((g, *words.T[::-1]))
+    firsts = np.ones(len(order), dtype=bool)
+    if len(order) > 1:
+        sorted_words = words[order]
+        firsts[1:] = (sorted_words[1:] != sorted_words[:-1]).any(axis=1)
+    return np.sort(order[firsts])
 
 
 class _Moves:
@@ -253,8 +269,9 @@ def batched_search(model, automata, heuristics, *, horizon: int, delay: int, bud
     moves = _Moves(model, heuristics, ids, delay, len(universe))
     keys = _Keys([max(1, len(universe).bit_length())] * n + [_CONFIG_BITS] * n)
     store = _Store(horizon)
-    best: list[dict] = [{} for _ in range(horizon + 1)]  # joint row -> least g generated
-    closed: list[set] = [set() for _ in range(horizon + 1)]
+    # joint row -> least g generated; a joint node is pushed only when its g improves, so every open copy but the
+    # cheapest is stale, and a stale copy's successors are never cheaper than those already generated
+    best: list[dict] = [{} for _ in range(horizon + 1)]
     # open list: f -> level (k n + j: step k, agent j moves next) -> chunks of (rows, g, hold, hnew, store index);
     # a row is the joint node's cells and configurations, then the choices of agents 0 .. j-1 (-1 after them)
     open_: dict[int, dict[int, list]] = {}
@@ -298,18 +315,6 @@ def batched_search(model, automata, heuristics, *, horizon: int, delay: int, bud
             by_level[level] = [tuple(a[batch:] for a in (rows, g, hold, hnew, sid))]
             rows, g, hold, hnew, sid = rows[:batch], g[:batch], hold[:batch], hnew[:batch], sid[:batch]
         k, j = divmod(level, n)
-        if j == 0:  # joint nodes: drop stale copies (a cheaper one exists) and nodes already expanded
-            keep = np.zeros(len(rows), dtype=bool)
-            best_k, closed_k = best[k], closed[k]
-            for r, (key, gv) in enumerate(zip(keys(rows), g.tolist(), strict=True)):
-                if gv > best_k[key] or key in closed_k:
-                    continue
-                closed_k.add(key)
-                keep[r] = True
-            if not keep.all():
-                rows, g, hold, hnew, sid = rows[keep], g[keep], hold[keep], hnew[keep], sid[keep]
-            if not len(rows):
-                continue
         budget.count_states(len(rows))
         stats["batches"] += 1
         if k == horizon:  # every last-layer node is final (h = 0) and F = g is the least open value
@@ -331,14 +336,15 @@ def batched_search(model, automata, heuristics, *, horizon: int, delay: int, bud
             continue
         # the joint step is complete: new joint nodes at step k + 1
         joint = rows[:, 2 * n :]
-        keep = np.zeros(len(joint), dtype=bool)
+        words = keys.words(joint)
+        keep = _cheapest_per_row(words, g)  # the cheapest copy of each new joint node
+        key_list = keys.hashable(words[keep])
         best_next = best[k + 1]
-        for r, (key, gv) in enumerate(zip(keys(joint), g.tolist(), strict=True)):
-            if best_next.get(key, _INF) <= gv:
-                continue
-            best_next[key] = gv
-            keep[r] = True
-        if keep.any():
+        old = np.fromiter(map(best_next.get, key_list, itertools.repeat(_BIG)), dtype=np.int64, count=len(keep))
+        better = g[keep] < old
+        keep = keep[better]
+        best_next.update(zip(itertools.compress(key_list, better.tolist()), g[keep].tolist(), strict=True))
+        if len(keep):
             joint, g, hnew, sid, f = joint[keep], g[keep], hnew[keep], sid[keep], f[keep]
             child_sid = store.add(k + 1, joint, sid)
             child = np.concatenate([joint, np.full_like(joint, -1)], axis=1)
