@@ -36,7 +36,9 @@ import yaml
 from mitlplan.automata.alternating import FormulaAutomaton
 from mitlplan.errors import SearchBudgetExceeded
 from mitlplan.io.scenario import parse_scenario
-from mitlplan.team.centralized import _JointProduct
+from mitlplan.logic.semantics import holds
+from mitlplan.logic.words import TimedWord
+from mitlplan.team.centralized import _JointProduct, centralized
 from mitlplan.team.plan import synthesize, verify_run
 from mitlplan.team.synthesis import best_response, paper_steps, prioritized
 from mitlplan.wts.search import Budget, tick_scale
@@ -120,6 +122,44 @@ def fine_star(timeout: float) -> None:
         ratio = f", max |v|/v_max {r['max_ratio']:.3f}" if "max_ratio" in r else ""
         print(f"  {data['name']:<16} {problem.decomposition.n_cells:>5} cells  {r['status']:<4} {r['seconds']:6.2f} s, "
               f"{r['states']} product states{ratio}", flush=True)  # fmt: skip
+
+
+def plan_cost(problem, run) -> int:
+    """The centralized search's cost of a finite joint run: (agent, step < horizon) pairs whose sampled prefix does
+    not yet satisfy the agent's formula (independent of the search: from the labels and ``holds``)."""
+    model = problem.team_model()
+    total = 0
+    for i, task in enumerate(problem.agents):
+        letters = [(model.label(i, c), k * model.dt) for k, c in enumerate(run.agent(i))]
+        total += sum(not holds(task.formula, TimedWord.finite(letters[: k + 1])) for k in range(problem.horizon))
+    return total
+
+
+def centralized_throughput(timeout: float) -> None:
+    """Step 4 alone, batched (numpy, default) against node by node (``search="astar"``), in one process."""
+    print(f"\n== centralized search (step 4) alone: batched vs node-by-node A*, timeout {timeout:g} s; "
+          "seconds include the agents' cost-to-go estimates; states = nodes expanded (joint and intermediate)")
+    print(f"{'instance':<18} {'search':<8} {'status':<10} {'seconds':>8} {'states':>10} {'states/s':>10} {'cost':>5}")
+    for n, graph in ((2, "path"), (3, "path"), (4, "path"), (6, "path"), (2, "star"), (3, "star"), (4, "star"),
+                     (4, "formation")):  # fmt: skip
+        data = family(n, graph, 20)
+        problem = parse_scenario(data).problem()
+        for search in ("batched", "astar"):
+            model = problem.team_model()
+            formulas = [a.formula for a in problem.agents]
+            scale = tick_scale(formulas, [model.dt])
+            automata = [FormulaAutomaton(phi, scale=scale) for phi in formulas]
+            budget = Budget(None, timeout)
+            t0 = time.perf_counter()
+            try:
+                out = centralized(model, automata, horizon=problem.horizon, budget=budget, search=search)
+                status = "found" if out.run is not None else "infeasible"
+            except SearchBudgetExceeded:
+                out, status = None, "T/O"
+            seconds = time.perf_counter() - t0
+            cost = plan_cost(problem, out.run) if out is not None and out.run is not None else "-"
+            print(f"{data['name']:<18} {search:<8} {status:<10} {seconds:8.2f} {budget.states:>10} "
+                  f"{budget.states / seconds:>10.0f} {cost:>5}", flush=True)  # fmt: skip
 
 
 def explicit_product(problem, *, max_states: int, timeout: float) -> dict:
@@ -262,6 +302,7 @@ def main() -> None:
     ap.add_argument("--quick", action="store_true", help="a few instances only")
     ap.add_argument("--profile", default=None, metavar="NAME", help="profile centralized on e.g. path3_20x20")
     ap.add_argument("--fine-star", action="store_true", help="only the star at degree-aware parameters")
+    ap.add_argument("--throughput", action="store_true", help="only the centralized search, batched vs A*")
     args = ap.parse_args()
     print(machine())
     if args.profile:
@@ -272,6 +313,9 @@ def main() -> None:
         return
     if args.fine_star:
         fine_star(max(args.timeout, 60.0))
+        return
+    if args.throughput:
+        centralized_throughput(max(args.timeout, 20.0))
         return
     paper_example(args.timeout)
     if args.quick:
@@ -315,6 +359,7 @@ def main() -> None:
     for line in unverified:
         print(f"  ok*: {line}")
     fine_star(max(args.timeout, 60.0))
+    centralized_throughput(max(args.timeout, 20.0))
     print(
         "\nok = verified plan; ok* = consistent joint run whose verification failed (practical mode, e.g. |v| > v_max);"
         " inf = proven infeasible; none = no plan found (not a proof); T/O = budget exhausted"
