@@ -197,7 +197,7 @@ def test_centralized_is_complete_and_optimal(case):
     expected = _brute_force(model, formulas, horizon)
     outcome = synthesize_team(model, formulas, horizon=horizon, strategy="centralized")
     assert (outcome.run is not None) == (expected is not None)
-    for strategy in ("paper", "prioritized"):  # sound, and never a plan where none exists
+    for strategy in ("paper", "prioritized", "best_response"):  # sound, and never a plan where none exists
         other = synthesize_team(model, formulas, horizon=horizon, strategy=strategy)
         assert (other.run is not None) == (expected is not None)
         if other.run is not None:
@@ -309,6 +309,40 @@ def test_batched_search_declines_cells_outside_the_reachable_sets():
 
 
 # ------------------------------------------------------------------------------------- command line
+STAR2 = {  # a hub and a leaf that must move apart (benchmarks/team.py, family(2, "star", 20))
+    "workspace": [[0, 20], [0, 20]],
+    "regions": [{"name": "goal0", "box": [[10, 11], [13, 15]], "services": ["goal0"]},
+                {"name": "goal1", "box": [[15, 16], [10, 11]], "services": ["goal1"]},
+                {"name": "danger", "box": [[0, 20], [8, 9]], "services": ["danger"]}],
+    "agents": [{"name": "a0", "start": [10.5, 10.5], "services": ["goal0", "danger"],
+                "formula": "F[0.4,1.6] goal0 & G[0,2] !danger"},
+               {"name": "a1", "start": [12.5, 10.5], "services": ["goal1", "danger"], "formula": "F[0.6,1.4] goal1"}],
+    "edges": [["a0", "a1"]], "v_max": 10, "abstraction": {"lam": 0.6, "cell_size": 1, "dt": 0.2}, "horizon": 10,
+}  # fmt: skip
+
+
+def test_best_response_replans_a_stuck_pair_jointly():
+    """Neither agent has a best response to the other's run; re-planned together they reach a consistent,
+    verified joint run (without the joint re-plan the iteration finds none)."""
+    from mitlplan.automata.alternating import FormulaAutomaton
+    from mitlplan.team.plan import verify_run
+    from mitlplan.team.synthesis import best_response
+    from mitlplan.wts.search import Budget, tick_scale
+
+    problem = parse_scenario(copy.deepcopy(STAR2)).problem()
+    model = problem.team_model()
+    formulas = [a.formula for a in problem.agents]
+    scale = tick_scale(formulas, [model.dt])
+    automata = [FormulaAutomaton(phi, scale=scale) for phi in formulas]
+    alone = best_response(model, automata, horizon=problem.horizon, budget=Budget(None, None), joint=False)
+    assert alone.run is None and not alone.proven_infeasible
+    together = best_response(model, automata, horizon=problem.horizon, budget=Budget(None, None))
+    assert together.run is not None and together.stats["joint_replans"] >= 1
+    assert consistency_violations(model, together.run) == []
+    plan = verify_run(problem, together.run, model=model)
+    assert plan.verified, plan.verification
+
+
 def test_cli_solve_writes_outputs(tmp_path, capsys):
     out = tmp_path / "out"
     assert main(["solve", str(EXAMPLES / "two_agents.yaml"), "--out", str(out)]) == 0

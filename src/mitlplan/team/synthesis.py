@@ -681,14 +681,17 @@ def prioritized(model, automata, *, horizon, budget, orders=None, max_rounds=Non
     return SynthesisOutcome(None, "prioritized planning with conflict repair", stats=stats)
 
 
-def best_response(model, automata, *, horizon, budget, reach=None, max_rounds=None) -> SynthesisOutcome:
+def best_response(model, automata, *, horizon, budget, reach=None, max_rounds=None, joint: bool = True,
+                  max_joint_states: int = 1_000_000) -> SynthesisOutcome:  # fmt: skip
     """Beyond the paper: every agent re-plans against its neighbours' current runs until nothing changes.
 
     Start from each agent's individual run (neighbours over-approximated); then, agent after agent, replace its run
-    by a best response: its cheapest run whose own transitions are exact for the neighbours' current cells. A
-    round in which no run changes is a fixed point, where every transition is valid for the actual neighbour cells:
-    the joint run is consistent (Def. consistent_runs). Rounds are bounded; without a fixed point the strategy
-    reports no plan (not a proof of infeasibility).
+    by a best response: its cheapest run whose own transitions are exact for the neighbours' current cells. When
+    an agent has no such run, it is re-planned together with one neighbour at a time (``joint``, default:
+    :func:`mitlplan.team.groups.joint_response`), the first pair that has one taking it. A round in which no run
+    changes is a fixed point, where every transition is valid for the actual neighbour cells: the joint run is
+    consistent (Def. consistent_runs). Rounds are bounded; without a fixed point the strategy reports no plan (not a
+    proof of infeasibility).
 
     Parameters
     ----------
@@ -704,6 +707,11 @@ def best_response(model, automata, *, horizon, budget, reach=None, max_rounds=No
         Precomputed :func:`reachable_cells`.
     max_rounds : int, optional
         Rounds of re-planning (default ``4 N``).
+    joint : bool, optional
+        Re-plan an agent without a best response together with a neighbour (default True).
+    max_joint_states : int, optional
+        Most product states for all the joint re-plans together (at most 200,000 each); past it, agents are
+        re-planned alone only.
 
     Returns
     -------
@@ -729,7 +737,7 @@ def best_response(model, automata, *, horizon, budget, reach=None, max_rounds=No
         if not found:
             return SynthesisOutcome(None, "best response", proven_infeasible=True, stats={"rounds": 0})
         runs[a] = found[0][1]
-    stats = {"rounds": 0, "replans": n}
+    stats = {"rounds": 0, "replans": n, "joint_replans": 0, "joint_states": 0}
     for _ in range(max_rounds):
         if not consistency_violations(model, _joint([runs[a] for a in range(n)])):
             return SynthesisOutcome(_joint([runs[a] for a in range(n)]), "best response iteration", stats=stats)
@@ -740,9 +748,25 @@ def best_response(model, automata, *, horizon, budget, reach=None, max_rounds=No
             found = plan_agent(model, a, automata[a], horizon=horizon, fixed=others, reach=reach, budget=budget,
                                protect=False, prefer=runs[a])  # fmt: skip
             stats["replans"] += 1
-            if found and found[0][1] != runs[a]:
-                runs[a] = found[0][1]
-                changed = True
+            if found:
+                if found[0][1] != runs[a]:
+                    runs[a] = found[0][1]
+                    changed = True
+                continue
+            for b in model.neighbors[a] if joint else ():
+                if stats["joint_states"] >= max_joint_states:
+                    break
+                stats["joint_replans"] += 1
+                pair = (a, b)
+                before = budget.states
+                got = joint_response(model, automata, pair, {c: runs[c] for c in range(n) if c not in pair},
+                                     horizon=horizon, budget=budget,
+                                     max_states=min(200_000, max_joint_states - stats["joint_states"]))  # fmt: skip
+                stats["joint_states"] += budget.states - before
+                if got is not None:
+                    changed = changed or any(got[c] != runs[c] for c in pair)
+                    runs.update(got)
+                    break
         if not changed:
             break
     run = _joint([runs[a] for a in range(n)])
@@ -854,5 +878,7 @@ def synthesize_team(
     return outcome
 
 
-# the centralized search lives in its own module; imported last, so that it can import the names above
+# the centralized search and the joint responses live in their own modules; imported last, so that they can import
+# the names above
 from .centralized import _JointProduct, centralized  # noqa: E402, F401
+from .groups import joint_response  # noqa: E402
