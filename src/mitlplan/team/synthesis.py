@@ -10,14 +10,16 @@ Strategies (every one ends with the exact consistency check; ``auto`` is the def
 * ``paper`` -- steps 1-3: accepting runs of each agent's Büchi WTS, enumerated best first, joined in order of
   total cost and checked for consistency; on failure, step 4.
 * ``best_response`` -- beyond the paper: from the individual runs, every agent in turn re-plans against its
-  neighbours' current runs (its own transitions exact); a round without change is a fixed point, which is a
-  consistent joint run; on failure, step 4.
+  neighbours' current runs (its own transitions exact), or, when it has no such run, together with one neighbour
+  (:mod:`mitlplan.team.groups`); a round without change is a fixed point, which is a consistent joint run; on
+  failure, step 4.
 * ``prioritized`` -- beyond the paper: agents are planned one after another, each against the runs already
   fixed (exactly) and the over-approximated reachable cells of the others, with the constraint that every fixed
   neighbour's transitions stay valid; then conflicts are repaired by re-planning one agent at a time against all
   the others; on failure, step 4.
 * ``centralized`` -- step 4: the product ``T_p ⊗ A_p`` explored on the fly (A* with operator decomposition for
-  finite horizons); complete, so exhausting it proves the problem infeasible.
+  finite horizons, batched in numpy: :mod:`mitlplan.team.batched`); complete, so exhausting it proves the problem
+  infeasible.
 * ``auto`` -- ``best_response``, then ``prioritized``, then ``centralized``.
 
 Each agent's individual WTS uses an over-approximation of ``Post_i`` where a neighbour's cell is unknown: the model's
@@ -686,9 +688,10 @@ def best_response(model, automata, *, horizon, budget, reach=None, max_rounds=No
     """Beyond the paper: every agent re-plans against its neighbours' current runs until nothing changes.
 
     Start from each agent's individual run (neighbours over-approximated); then, agent after agent, replace its run
-    by a best response: its cheapest run whose own transitions are exact for the neighbours' current cells. When
-    an agent has no such run, it is re-planned together with one neighbour at a time (``joint``, default:
-    :func:`mitlplan.team.groups.joint_response`), the first pair that has one taking it. A round in which no run
+    by a best response: its cheapest run whose own transitions are exact for the neighbours' current cells. When a
+    round changes no run but some agents have no such run, each of them is re-planned together with one neighbour
+    at a time (``joint``, default: :func:`mitlplan.team.groups.joint_response`), the first pair that has a joint
+    run taking it. A round in which no run
     changes is a fixed point, where every transition is valid for the actual neighbour cells: the joint run is
     consistent (Def. consistent_runs). Rounds are bounded; without a fixed point the strategy reports no plan (not a
     proof of infeasibility).
@@ -743,36 +746,49 @@ def best_response(model, automata, *, horizon, budget, reach=None, max_rounds=No
             return SynthesisOutcome(_joint([runs[a] for a in range(n)]), "best response iteration", stats=stats)
         stats["rounds"] += 1
         changed = False
+        stuck = []  # agents without a best response this round
         for a in range(n):
             others = {b: runs[b] for b in range(n) if b != a}
             found = plan_agent(model, a, automata[a], horizon=horizon, fixed=others, reach=reach, budget=budget,
                                protect=False, prefer=runs[a])  # fmt: skip
             stats["replans"] += 1
-            if found:
-                if found[0][1] != runs[a]:
-                    runs[a] = found[0][1]
-                    changed = True
-                continue
-            for b in model.neighbors[a] if joint else ():
-                if stats["joint_states"] >= max_joint_states:
-                    break
-                stats["joint_replans"] += 1
-                pair = (a, b)
-                before = budget.states
-                got = joint_response(model, automata, pair, {c: runs[c] for c in range(n) if c not in pair},
-                                     horizon=horizon, budget=budget,
-                                     max_states=min(200_000, max_joint_states - stats["joint_states"]))  # fmt: skip
-                stats["joint_states"] += budget.states - before
-                if got is not None:
-                    changed = changed or any(got[c] != runs[c] for c in pair)
-                    runs.update(got)
-                    break
+            if not found:
+                stuck.append(a)
+            elif found[0][1] != runs[a]:
+                runs[a] = found[0][1]
+                changed = True
+        if not changed and joint:  # single best responses are stuck: re-plan the stuck agents with a neighbour
+            changed = _joint_responses(model, automata, runs, stuck, horizon=horizon, budget=budget, stats=stats,
+                                       max_joint_states=max_joint_states)  # fmt: skip
         if not changed:
             break
     run = _joint([runs[a] for a in range(n)])
     if not consistency_violations(model, run):
         return SynthesisOutcome(run, "best response iteration", stats=stats)
     return SynthesisOutcome(None, "best response iteration", stats=stats)
+
+
+def _joint_responses(model, automata, runs, stuck, *, horizon, budget, stats, max_joint_states) -> bool:
+    """Each stuck agent re-planned with one neighbour at a time (the first pair with a joint run takes it); whether
+    a run changed. Updates ``runs`` and the ``joint_*`` statistics."""
+    n = model.n_agents
+    changed = False
+    for a in stuck:
+        for b in model.neighbors[a]:
+            if stats["joint_states"] >= max_joint_states:
+                return changed
+            stats["joint_replans"] += 1
+            pair = (a, b)
+            before = budget.states
+            got = joint_response(model, automata, pair, {c: runs[c] for c in range(n) if c not in pair},
+                                 horizon=horizon, budget=budget,
+                                 max_states=min(200_000, max_joint_states - stats["joint_states"]))  # fmt: skip
+            stats["joint_states"] += budget.states - before
+            if got is not None:
+                changed = changed or any(got[c] != runs[c] for c in pair)
+                runs.update(got)
+                break
+    return changed
 
 
 STRATEGIES = ("auto", "paper", "prioritized", "best_response", "centralized")
