@@ -289,6 +289,32 @@ def test_batched_search_keys_are_exact(case):
         assert g[r] == min(g[s] for s in range(len(rows)) if rows[s] == rows[r])
 
 
+def test_cost_to_go_with_negative_and_sparse_integer_cells():
+    """Cells may be any hashables: negative and far-apart integers take the general path of the estimate tables
+    (regression: a lookup array indexed by the cell wrapped around on negative cells)."""
+    from mitlplan.automata.alternating import FormulaAutomaton
+    from mitlplan.team.centralized import _cost_to_go, centralized
+    from mitlplan.team.synthesis import reachable_cells
+    from mitlplan.wts.search import Budget
+
+    for cells in ((-2, -1, 0, 1), (0, 10**9, 2 * 10**9, 3 * 10**9)):
+        def post(i, c, specs, cells=cells):
+            k = cells.index(c)
+            return frozenset(cells[max(0, k - 1) : k + 2])
+
+        model = TeamModel(("a",), ((),), (cells[2],), Fraction(1), post,
+                          lambda i, c, cells=cells: frozenset({"g"}) if c == cells[0] else frozenset())  # fmt: skip
+        aut = FormulaAutomaton(parse_mitl("F[0,3] g"), scale=1)
+        reach = reachable_cells(model, 3)
+        fast, slow = (_cost_to_go(model, 0, aut, horizon=3, reach=reach, budget=Budget(None, None), tables=t)
+                      for t in (True, False))  # fmt: skip
+        start = ((cells[2], 0), aut.initial(frozenset())[0])
+        assert fast(start) == slow(start) == 2
+        for search in ("batched", "astar"):
+            run = centralized(model, [aut], horizon=3, budget=Budget(None, None), search=search).run
+            assert run is not None and run.cells[2] == (cells[0],)
+
+
 def test_batched_search_declines_cells_outside_the_reachable_sets():
     """A model whose exact ``Post`` leaves its own over-approximation breaks the batched search's key widths: it
     declines, and the node-by-node A* answers instead."""

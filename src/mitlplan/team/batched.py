@@ -306,20 +306,27 @@ def batched_search(model, automata, heuristics, *, horizon: int, delay: int, bud
         F = min(open_)
         by_level = open_[F]
         level = max(by_level)  # the deepest first: towards the last layer
-        chunks = by_level.pop(level)
-        if not by_level:
-            del open_[F]
-        rows, g, hold, hnew, sid = (np.concatenate(parts) for parts in zip(*chunks, strict=True))
-        if len(rows) > batch:
-            by_level = open_.setdefault(F, {})
-            by_level[level] = [tuple(a[batch:] for a in (rows, g, hold, hnew, sid))]
-            rows, g, hold, hnew, sid = rows[:batch], g[:batch], hold[:batch], hnew[:batch], sid[:batch]
+        chunks = by_level[level]
+        taken, size = [], 0
+        while chunks and size < batch:  # whole chunks from the end until a batch is full; the last one split
+            chunk = chunks.pop()
+            room = batch - size
+            if len(chunk[0]) > room:
+                chunks.append(tuple(a[room:] for a in chunk))
+                chunk = tuple(a[:room] for a in chunk)
+            taken.append(chunk)
+            size += len(chunk[0])
+        if not chunks:
+            del by_level[level]
+            if not by_level:
+                del open_[F]
+        rows, g, hold, hnew, sid = (np.concatenate(parts) for parts in zip(*taken, strict=True))
         k, j = divmod(level, n)
+        if k == horizon:  # every last-layer node is final (h = 0) and F = g is the least open value
+            stats["cost"] = int(g[0])  # the goal is not expanded (nor counted, as in the node-by-node search)
+            return store.path(k, int(sid[0]), n, ids.cells)
         budget.count_states(len(rows))
         stats["batches"] += 1
-        if k == horizon:  # every last-layer node is final (h = 0) and F = g is the least open value
-            stats["cost"] = int(g[0])
-            return store.path(k, int(sid[0]), n, ids.cells)
         # agent j's moves from each node's joint cells and its configuration
         starts, counts, targets, nexts, values = moves.table(rows[:, : 2 * n], j, k)
         if len(weight_tables[j]) != len(ids.weights[j]):

@@ -135,8 +135,9 @@ def _cost_to_go(model, i, automaton, *, horizon, reach, budget, tables: bool = T
 
 def _target_indices(model, i, cells, specs, index) -> list[np.ndarray] | None:
     """Per cell of ``cells``: the positions in ``index`` of its ``Post_i`` targets (None if one is missing)."""
-    if index and all(isinstance(c, (int, np.integer)) for c in index):
-        lookup = np.full(max(index) + 2, -1, dtype=np.int64)  # integer cells: one array lookup per cell
+    if index and all(isinstance(c, (int, np.integer)) for c in index) and 0 <= min(index) and max(index) < 4 * len(
+            index) + 1024:  # small non-negative integer cells (decomposition ids): one array lookup per cell
+        lookup = np.full(max(index) + 2, -1, dtype=np.int64)
         lookup[np.fromiter(index, dtype=np.int64, count=len(index))] = np.fromiter(index.values(), dtype=np.int64,
                                                                                    count=len(index))  # fmt: skip
         out = []
@@ -187,6 +188,7 @@ def _cost_to_go_tables(ctx: _AgentContext, budget):
     while done < len(configs):
         if len(configs) > _TABLE_CONFIGS:
             return None
+        budget.check_time()
         row = []
         for lab in label_list:
             nxt = []

@@ -57,8 +57,14 @@ def follower_model(model: TeamModel, runs: dict[int, tuple], group: tuple[int, .
     def label(i: int, cell) -> frozenset:
         return model.label(i, cell) if i in members else frozenset()
 
+    def post_union(i: int, cells: frozenset, specs: tuple) -> frozenset:
+        if i in members and model.post_union is not None:  # the model's batched query, with the actual cells
+            return model.post_union(i, cells, tuple(actual(j, s) for j, s in zip(model.neighbors[i], specs,
+                                                                                   strict=True)))  # fmt: skip
+        return frozenset().union(*(post(i, c, specs) for c in cells))
+
     initial = tuple(c if i in members else (0, c) for i, c in enumerate(model.initial))
-    return TeamModel(model.names, model.neighbors, initial, model.dt, post, label)
+    return TeamModel(model.names, model.neighbors, initial, model.dt, post, label, post_union)
 
 
 def joint_response(model: TeamModel, automata, group: tuple[int, ...], runs: dict[int, tuple], *, horizon: int,
@@ -95,6 +101,8 @@ def joint_response(model: TeamModel, automata, group: tuple[int, ...], runs: dic
     finally:
         budget.states += sub.states
         budget.edges += sub.edges
+    if budget.max_states is not None and budget.states > budget.max_states:
+        budget.count_states(0)  # the caller's state budget is spent: raise as its own search would
     if outcome is None or outcome.run is None:
         return None
     return {i: outcome.run.agent(i) for i in group}

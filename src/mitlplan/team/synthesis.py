@@ -713,8 +713,8 @@ def best_response(model, automata, *, horizon, budget, reach=None, max_rounds=No
     joint : bool, optional
         Re-plan an agent without a best response together with a neighbour (default True).
     max_joint_states : int, optional
-        Most product states for all the joint re-plans together (at most 200,000 each); past it, agents are
-        re-planned alone only.
+        Most product states for all the joint re-plans together (at most 200,000 each, and at most a quarter of
+        what is left of ``budget``'s states at the start); past it, agents are re-planned alone only.
 
     Returns
     -------
@@ -741,6 +741,8 @@ def best_response(model, automata, *, horizon, budget, reach=None, max_rounds=No
             return SynthesisOutcome(None, "best response", proven_infeasible=True, stats={"rounds": 0})
         runs[a] = found[0][1]
     stats = {"rounds": 0, "replans": n, "joint_replans": 0, "joint_states": 0}
+    if budget.max_states is not None:  # leave three quarters of what is left to the strategies after this one
+        max_joint_states = min(max_joint_states, max(0, budget.max_states - budget.states) // 4)
     for _ in range(max_rounds):
         if not consistency_violations(model, _joint([runs[a] for a in range(n)])):
             return SynthesisOutcome(_joint([runs[a] for a in range(n)]), "best response iteration", stats=stats)
