@@ -1,13 +1,13 @@
-"""Beyond the paper: a joint best response of two neighbours, for the best-response iteration.
+"""Beyond the paper: the best-response iteration, with joint re-plans of two neighbours when it is stuck.
 
-Best response (:func:`mitlplan.team.synthesis.best_response`) re-plans one agent at a time against its neighbours'
-current runs. Under the coupling of Def. indiv_WTS an agent may have *no* run whose transitions are valid for the
-neighbours' current cells -- a hub and a leaf of a star that must move apart both need the other to move
-differently. Then the agent and one neighbour are re-planned *together*: the centralized search of step 4
-(:func:`mitlplan.team.centralized.centralized`) on a team model in which every other agent follows its current run.
-The pair's transitions are exact for the actual cells of everybody; the other agents' transitions are not checked
-(as in a single best response: they re-plan in their turn), and the iteration stops at a consistent joint run
-(Def. consistent_runs) only.
+Best response (:func:`best_response`, re-exported by :mod:`mitlplan.team.synthesis`) re-plans one agent at a time
+against its neighbours' current runs. Under the coupling of Def. indiv_WTS an agent may have *no* run whose
+transitions are valid for the neighbours' current cells -- a hub and a leaf of a star that must move apart both
+need the other to move differently. Then the agent and one neighbour are re-planned *together*: the centralized
+search of step 4 (:func:`mitlplan.team.centralized.centralized`) on a team model in which every other agent follows
+its current run. The pair's transitions are exact for the actual cells of everybody; the other agents' transitions
+are not checked (as in a single best response: they re-plan in their turn), and the iteration stops at a consistent
+joint run (Def. consistent_runs) only.
 """
 
 from __future__ import annotations
@@ -18,7 +18,7 @@ from ..automata.alternating import FormulaAutomaton
 from ..errors import SearchBudgetExceeded
 from ..logic import ast
 from ..wts.search import Budget
-from .synthesis import TeamModel, reachable_cells
+from .synthesis import SynthesisOutcome, TeamModel, _joint, consistency_violations, plan_agent, reachable_cells
 
 _FOLLOW = "follows"  # the cell of an agent outside the group at step k is (k, its run's cell)
 
@@ -106,3 +106,113 @@ def joint_response(model: TeamModel, automata, group: tuple[int, ...], runs: dic
     if outcome is None or outcome.run is None:
         return None
     return {i: outcome.run.agent(i) for i in group}
+
+
+def best_response(model, automata, *, horizon, budget, reach=None, max_rounds=None, joint: bool = True,
+                  max_joint_states: int = 1_000_000) -> SynthesisOutcome:  # fmt: skip
+    """Beyond the paper: every agent re-plans against its neighbours' current runs until nothing changes.
+
+    Start from each agent's individual run (neighbours over-approximated); then, agent after agent, replace its run
+    by a best response: its cheapest run whose own transitions are exact for the neighbours' current cells. When a
+    round changes no run but some agents have no such run, each of them is re-planned together with one neighbour
+    at a time (``joint``, default: :func:`mitlplan.team.groups.joint_response`), the first pair that has a joint
+    run taking it. A round in which no run
+    changes is a fixed point, where every transition is valid for the actual neighbour cells: the joint run is
+    consistent (Def. consistent_runs). Rounds are bounded; without a fixed point the strategy reports no plan (not a
+    proof of infeasibility).
+
+    Parameters
+    ----------
+    model : TeamModel
+        The model.
+    automata : sequence of FormulaAutomaton
+        One per agent.
+    horizon : int
+        The number of steps.
+    budget : Budget
+        The search budget.
+    reach : list, optional
+        Precomputed :func:`reachable_cells`.
+    max_rounds : int, optional
+        Rounds of re-planning (default ``4 N``).
+    joint : bool, optional
+        Re-plan an agent without a best response together with a neighbour (default True).
+    max_joint_states : int, optional
+        Most product states for all the joint re-plans together (at most 200,000 each, and at most a quarter of
+        what is left of ``budget``'s states at the start); past it, agents are re-planned alone only.
+
+    Returns
+    -------
+    SynthesisOutcome
+        The run when a fixed point is reached, ``proven_infeasible`` when an agent has no individual run at all.
+
+    Examples
+    --------
+    >>> line = lambda i, c, specs: frozenset(x for x in (c - 1, c, c + 1) if 0 <= x <= 3)
+    >>> goal = lambda i, c: frozenset({"goal"}) if c == 3 else frozenset()
+    >>> model = TeamModel(("a", "b"), ((1,), (0,)), (0, 3), Fraction(1), line, goal)
+    >>> from mitlplan import parse_mitl
+    >>> automata = [FormulaAutomaton(parse_mitl(f), scale=1) for f in ("F[0,3] goal", "G goal")]
+    >>> best_response(model, automata, horizon=3, budget=Budget(None, None)).run.cells
+    ((0, 3), (1, 3), (2, 3), (3, 3))
+    """
+    n = model.n_agents
+    reach = reach if reach is not None else reachable_cells(model, horizon, budget=budget)
+    max_rounds = 4 * n if max_rounds is None else max_rounds
+    runs: dict[int, tuple] = {}
+    for a in range(n):
+        found = plan_agent(model, a, automata[a], horizon=horizon, reach=reach, budget=budget)
+        if not found:
+            return SynthesisOutcome(None, "best response", proven_infeasible=True, stats={"rounds": 0})
+        runs[a] = found[0][1]
+    stats = {"rounds": 0, "replans": n, "joint_replans": 0, "joint_states": 0}
+    if budget.max_states is not None:  # leave three quarters of what is left to the strategies after this one
+        max_joint_states = min(max_joint_states, max(0, budget.max_states - budget.states) // 4)
+    for _ in range(max_rounds):
+        if not consistency_violations(model, _joint([runs[a] for a in range(n)])):
+            return SynthesisOutcome(_joint([runs[a] for a in range(n)]), "best response iteration", stats=stats)
+        stats["rounds"] += 1
+        changed = False
+        stuck = []  # agents without a best response this round
+        for a in range(n):
+            others = {b: runs[b] for b in range(n) if b != a}
+            found = plan_agent(model, a, automata[a], horizon=horizon, fixed=others, reach=reach, budget=budget,
+                               protect=False, prefer=runs[a])  # fmt: skip
+            stats["replans"] += 1
+            if not found:
+                stuck.append(a)
+            elif found[0][1] != runs[a]:
+                runs[a] = found[0][1]
+                changed = True
+        if not changed and joint:  # single best responses are stuck: re-plan the stuck agents with a neighbour
+            changed = _joint_responses(model, automata, runs, stuck, horizon=horizon, budget=budget, stats=stats,
+                                       max_joint_states=max_joint_states)  # fmt: skip
+        if not changed:
+            break
+    run = _joint([runs[a] for a in range(n)])
+    if not consistency_violations(model, run):
+        return SynthesisOutcome(run, "best response iteration", stats=stats)
+    return SynthesisOutcome(None, "best response iteration", stats=stats)
+
+
+def _joint_responses(model, automata, runs, stuck, *, horizon, budget, stats, max_joint_states) -> bool:
+    """Each stuck agent re-planned with one neighbour at a time (the first pair with a joint run takes it); whether
+    a run changed. Updates ``runs`` and the ``joint_*`` statistics."""
+    n = model.n_agents
+    changed = False
+    for a in stuck:
+        for b in model.neighbors[a]:
+            if stats["joint_states"] >= max_joint_states:
+                return changed
+            stats["joint_replans"] += 1
+            pair = (a, b)
+            before = budget.states
+            got = joint_response(model, automata, pair, {c: runs[c] for c in range(n) if c not in pair},
+                                 horizon=horizon, budget=budget,
+                                 max_states=min(200_000, max_joint_states - stats["joint_states"]))  # fmt: skip
+            stats["joint_states"] += budget.states - before
+            if got is not None:
+                changed = changed or any(got[c] != runs[c] for c in pair)
+                runs.update(got)
+                break
+    return changed

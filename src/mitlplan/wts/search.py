@@ -24,7 +24,6 @@ What is minimised (documented in docs/automata.md):
 from __future__ import annotations
 
 import logging
-import time
 import warnings
 from collections.abc import Callable, Hashable, Iterable
 from dataclasses import dataclass, field
@@ -38,6 +37,7 @@ from ..logic import ast
 from ..logic.semantics import holds
 from ..logic.simplify import evaluate_propositional
 from ..logic.words import TimedWord
+from .budget import Budget
 from .deadlines import missed_deadline, recurrent_goals
 from .dense import build_dense_product, dense_lasso_search
 from .graph import dijkstra, finite_search, lasso_search  # noqa: F401 - dijkstra re-exported
@@ -293,151 +293,6 @@ class SearchResult:
 
     def __bool__(self) -> bool:
         return self.run is not None
-
-
-class Budget:
-    """State and time budget of a search; ``progress(stats)`` (optional) is called every 4096 states.
-
-    Parameters
-    ----------
-    max_states : int or None
-        Most product states to count before giving up (``None``: no limit).
-    timeout : float or None
-        Most seconds (checked every 256 states; ``None``: no limit).
-    progress : callable, optional
-        Called with :meth:`stats` every 4096 states.
-
-    Examples
-    --------
-    >>> budget = Budget(max_states=2, timeout=None)
-    >>> budget.count_state(); budget.count_state(); budget.states
-    2
-    >>> budget.count_state()
-    Traceback (most recent call last):
-    ...
-    mitlplan.errors.SearchBudgetExceeded: search exceeded max_states=2 product states
-    """
-
-    def __init__(self, max_states: int | None, timeout: float | None, progress: Callable | None = None) -> None:
-        self.max_states = max_states
-        self.timeout = timeout
-        self.progress = progress
-        self.start = time.perf_counter()
-        self.states = 0
-        self.edges = 0
-
-    def stats(self, **extra) -> dict:
-        """The statistics so far.
-
-        Parameters
-        ----------
-        **extra
-            Further entries to include.
-
-        Returns
-        -------
-        dict
-            ``product_states``, ``product_edges``, ``seconds`` (elapsed) and ``extra``.
-
-        Examples
-        --------
-        >>> stats = Budget(None, None).stats(scale=10)
-        >>> stats["product_states"], stats["product_edges"], stats["scale"]
-        (0, 0, 10)
-        """
-        out = {"product_states": self.states, "product_edges": self.edges,
-               "seconds": round(time.perf_counter() - self.start, 6)}  # fmt: skip
-        out.update(extra)
-        return out
-
-    def check_time(self) -> None:
-        """Raise :class:`SearchBudgetExceeded` once ``timeout`` seconds have passed (for work between states).
-
-        Returns
-        -------
-        None
-
-        Raises
-        ------
-        SearchBudgetExceeded
-            When the time budget is exhausted.
-
-        Examples
-        --------
-        >>> Budget(max_states=None, timeout=None).check_time()
-        >>> Budget(max_states=None, timeout=-1).check_time()
-        Traceback (most recent call last):
-        ...
-        mitlplan.errors.SearchBudgetExceeded: search exceeded timeout=-1 s
-        """
-        if self.timeout is not None and time.perf_counter() - self.start > self.timeout:
-            raise SearchBudgetExceeded(f"search exceeded timeout={self.timeout} s", stats=self.stats())
-
-    def _over_states(self) -> None:
-        raise SearchBudgetExceeded(f"search exceeded max_states={self.max_states} product states", stats=self.stats())
-
-    def count_states(self, m: int) -> None:
-        """Count ``m`` expanded product states at once (a batch of a vectorised search), checking the budget.
-
-        Parameters
-        ----------
-        m : int
-            How many states.
-
-        Returns
-        -------
-        None
-
-        Raises
-        ------
-        SearchBudgetExceeded
-            When ``max_states`` is exceeded or ``timeout`` has passed.
-
-        Examples
-        --------
-        >>> budget = Budget(max_states=10, timeout=None)
-        >>> budget.count_states(7); budget.states
-        7
-        >>> budget.count_states(7)
-        Traceback (most recent call last):
-        ...
-        mitlplan.errors.SearchBudgetExceeded: search exceeded max_states=10 product states
-        """
-        before = self.states
-        self.states += m
-        if self.max_states is not None and self.states > self.max_states:
-            self._over_states()
-        self.check_time()
-        if self.progress is not None and self.states // 4096 > before // 4096:
-            self.progress(self.stats())
-
-    def count_state(self) -> None:
-        """Count one expanded product state, checking the budget.
-
-        Returns
-        -------
-        None
-
-        Raises
-        ------
-        SearchBudgetExceeded
-            When ``max_states`` is exceeded or (checked every 256 states) ``timeout`` has passed.
-
-        Examples
-        --------
-        >>> budget = Budget(max_states=None, timeout=None)
-        >>> for _ in range(3):
-        ...     budget.count_state()
-        >>> budget.states
-        3
-        """
-        self.states += 1
-        if self.max_states is not None and self.states > self.max_states:
-            self._over_states()
-        if self.states % 256 == 0:
-            self.check_time()
-            if self.progress is not None and self.states % 4096 == 0:
-                self.progress(self.stats())
 
 
 class _Product:
