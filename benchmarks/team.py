@@ -14,9 +14,10 @@ coupling and positions, but every goal three cells up (the team moves as one). E
 Decentralized runs found are verified afterwards (step 5, ``verify_run``, not timed): ``ok`` or ``ok*``.
 
 Strategies per instance: ``paper`` (steps 1-3, falling back to the centralized product as the library does),
-``prioritized`` (likewise), ``centralized`` (on-the-fly A*) and ``explicit``: the whole reachable joint product
+``prioritized`` (likewise), ``centralized`` (on-the-fly A*, batched) and ``explicit``: the whole reachable joint product
 ``T_p x A_p`` is built breadth first, then searched backwards (the "explicit product first" baseline); it is
-skipped above ``--explicit-max`` states.
+skipped above ``--explicit-max`` states. At the end (or alone with ``--throughput``): the centralized search by
+itself, batched against node-by-node A*, with states per second.
 """
 
 from __future__ import annotations
