@@ -66,12 +66,23 @@ class _Interned:
         return found
 
 
+def _sorted_groups(columns: np.ndarray, last: np.ndarray | None = None) -> tuple[np.ndarray, np.ndarray]:
+    """``(order, new)``: the rows of ``columns`` sorted (then by ``last``), and where each run of equal rows starts."""
+    keys = tuple(columns.T[::-1]) if last is None else (last, *columns.T[::-1])
+    order = np.lexsort(keys) if len(keys) else np.arange(len(columns))
+    new = np.ones(len(order), dtype=bool)
+    if len(order) > 1:
+        ordered = columns[order]
+        new[1:] = (ordered[1:] != ordered[:-1]).any(axis=1)
+    return order, new
+
+
 def _first_rows(rows: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
-    """Index of the first occurrence of each distinct row, and for every row the position of its distinct row."""
-    packed = np.ascontiguousarray(rows)
-    keys = packed.view(np.dtype((np.void, packed.dtype.itemsize * packed.shape[1]))).ravel()
-    _unique, first, inverse = np.unique(keys, return_index=True, return_inverse=True)
-    return first, inverse.ravel()
+    """Index of one occurrence of each distinct row, and for every row the position of its distinct row."""
+    order, new = _sorted_groups(rows)
+    inverse = np.empty(len(order), dtype=np.int64)
+    inverse[order] = np.cumsum(new) - 1
+    return order[new], inverse
 
 
 class Declined(Exception):
@@ -117,12 +128,8 @@ class _Keys:
 
 def _cheapest_per_row(words: np.ndarray, g: np.ndarray) -> np.ndarray:
     """Indices (sorted) of one row per distinct row of ``words``: a copy with the least ``g``."""
-    order = np.lexsort((g, *words.T[::-1]))
-    firsts = np.ones(len(order), dtype=bool)
-    if len(order) > 1:
-        sorted_words = words[order]
-        firsts[1:] = (sorted_words[1:] != sorted_words[:-1]).any(axis=1)
-    return np.sort(order[firsts])
+    order, new = _sorted_groups(words, last=g)
+    return np.sort(order[new])
 
 
 class _Moves:
