@@ -135,6 +135,29 @@ def test_cells_in_disks_agrees_with_cells_in_ball_at_floating_point_ties():
             assert dec.cells_in_disks(np.array([p, p]), r) == dec.cells_in_ball(p, r)
 
 
+@pytest.mark.parametrize("dmax", [1.0, 0.45])
+def test_cells_in_disks_each_equals_cells_in_ball_per_centre(dmax):
+    """One set per centre, equal to the single query, for small, large and whole-grid disks, cut boxes included."""
+    dec = decompose([(-10, 10), (-10, 10)], REGIONS, dmax=dmax)
+    rng = np.random.default_rng(5)
+    for count, high in ((2, 3), (40, 1.5), (120, 6), (60, 14), (30, 40), (200, 9)):
+        centres = rng.uniform(-11, 11, (count, 2))
+        r = float(rng.uniform(0.05, high)) if high != 9 else 9.0  # 9: windows of more than 256 boxes, batched
+        assert dec.cells_in_disks_each(centres, r) == [dec.cells_in_ball(c, r) for c in centres]
+
+
+def test_cells_in_disks_each_at_floating_point_ties():
+    """Centres on half-integer points and radii a margin away from grid distances: per-centre sets decide ties as
+    the single query does (on a plain grid and on one with cut pieces)."""
+    rng = np.random.default_rng(3)
+    for dec in (decompose([(0, 30), (0, 30)], cell_size=1.0), decompose([(-10, 10), (-10, 10)], REGIONS, dmax=1.0)):
+        for _ in range(150):
+            centres = rng.integers(-4, 64, (6, 2)) / 2 + (0 if dec.shape == (30, 30) else -10)
+            r = float(np.hypot(*rng.integers(0, 16, 2))) + float(rng.choice([-1, 0, 1])) * dec.ball_margin
+            if r > 0:
+                assert dec.cells_in_disks_each(centres, r) == [dec.cells_in_ball(c, r) for c in centres]
+
+
 def test_cells_on_segment_in_order(dec):
     cells = dec.cells_on_segment((-9.5, -9.5), (8.7, 3.1))
     line = shapely.LineString([(-9.5, -9.5), (8.7, 3.1)])

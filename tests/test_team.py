@@ -418,3 +418,10 @@ def test_reachable_cells_computed_at_once_equal_the_union_of_single_posts():
         batched = reachable_cells(model, problem.horizon)
         assert batched == reachable_cells(dataclasses.replace(model, post_union=None), problem.horizon)
         assert len(batched[0][-1]) > len(batched[0][1]) > 1
+        # post_each (the estimates' batched query) is the list of single posts, at every step of every agent
+        assert model.post_each is not None
+        for i in range(model.n_agents):
+            for k in range(problem.horizon):
+                cells = sorted(batched[i][k])
+                specs = tuple(batched[j][k] for j in model.neighbors[i])
+                assert model.post_each(i, cells, specs) == [model.post(i, c, specs) for c in cells]

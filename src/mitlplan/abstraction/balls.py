@@ -177,6 +177,107 @@ class BallQueries:
             return frozenset()
         return self._disks_union(pts, r, i0, i1, j0, j1)
 
+    def cells_in_disks_each(self, centres: np.ndarray, radius: float) -> list[frozenset[int]]:
+        """:meth:`cells_in_ball` for each of many centres with one radius (2-D), the large disks computed together.
+
+        Each centre takes the path :meth:`cells_in_ball` takes for it; the disks whose window has more than 256 grid
+        boxes (the vectorised path of a single query) share one array computation with the same arithmetic per box
+        and centre, so every set equals the single query's.
+
+        Parameters
+        ----------
+        centres : array of shape (m, 2)
+            The disks' centres.
+        radius : float
+            Their common radius.
+
+        Returns
+        -------
+        list of frozenset of int
+            One set per centre, in order.
+
+        Examples
+        --------
+        >>> from mitlplan.abstraction import decompose
+        >>> dec = decompose([(0, 4), (0, 2)], cell_size=1)
+        >>> [sorted(c) for c in dec.cells_in_disks_each(np.array([[0.5, 0.5], [3.5, 1.5]]), 0.5)]
+        [[0], [7]]
+        """
+        pts = np.asarray(centres, dtype=float).reshape(-1, self.dim)
+        full = float(radius)
+        if self.dim != 2 or full <= 0 or len(pts) <= 1:
+            return [self.cells_in_ball(p, radius) for p in pts]
+        (x0, y0), (hx, hy), (nx_, ny_) = self.lo, self.h, self.shape
+        r = full - self.ball_margin
+        out: list = [None] * len(pts)
+        groups: dict[bool, tuple[list, list]] = {True: ([], []), False: ([], [])}  # small windows?: centres, windows
+        for m, (cx, cy) in enumerate(pts.tolist()):  # the window and the path of _cells_in_disk, per centre
+            i0 = max(math.floor((cx - full - x0) / hx), 0)
+            i1 = min(math.floor((cx + full - x0) / hx), nx_ - 1)
+            j0 = max(math.floor((cy - full - y0) / hy), 0)
+            j1 = min(math.floor((cy + full - y0) / hy), ny_ - 1)
+            if r <= 0 or i1 < i0 or j1 < j0 or (i0 == 0 and j0 == 0 and i1 == nx_ - 1 and j1 == ny_ - 1):
+                out[m] = self._cells_in_disk(cx, cy, full)  # nothing, or the whole-grid test: one at a time
+            else:
+                small = (i1 - i0 + 1) * (j1 - j0 + 1) <= 256  # the box loop of _cells_in_disk, else its numpy path
+                groups[small][0].append(m)
+                groups[small][1].append((i0, i1, j0, j1))
+        for small, (members, windows) in groups.items():
+            if members:
+                found = self._disks_each(pts[members], r, np.array(windows, dtype=np.int64), corner=small)
+                for m, cells in zip(members, found, strict=True):
+                    out[m] = cells
+        return out
+
+    def _disks_each(self, pts: np.ndarray, r: float, windows: np.ndarray, *, corner: bool) -> list[frozenset[int]]:
+        """Per centre: the cells of its window ``(i0, i1, j0, j1)`` meeting its disk of radius ``r`` (margin taken),
+        with the box test and the piece test of :meth:`_disks_union` for a single centre, or (``corner``) of the box
+        loop of :meth:`_cells_in_disk`, which takes every piece of a box whose farthest corner is in the disk."""
+        (x0, y0), (hx, hy), (_nx, ny_) = self.lo, self.h, self.shape
+        i0, i1, j0, j1 = windows.min(axis=0)[0], windows.max(axis=0)[1], windows.min(axis=0)[2], windows.max(axis=0)[3]
+        ii, jj = np.arange(i0, i1 + 1), np.arange(j0, j1 + 1)
+        bx, by = x0 + ii * hx, y0 + jj * hy
+        found: list[list[int]] = [[] for _ in range(len(pts))]  # cells of cut boxes, checked one by one
+        pair_centres: list[np.ndarray] = []  # (centre, cell) pairs found in bulk
+        pair_cells: list[np.ndarray] = []
+        piece_mask = self._piece_mask()
+        chunk = max(1, (1 << 22) // (len(ii) * len(jj)))
+        for k in range(0, len(pts), chunk):
+            cx, cy = pts[k : k + chunk, 0], pts[k : k + chunk, 1]
+            w = windows[k : k + chunk]
+            dx = _gap(bx[:, None], cx[None, :], hx)
+            dy = _gap(by[:, None], cy[None, :], hy)
+            near = dy[None, :, :] * dy[None, :, :] < (r * r - dx * dx)[:, None, :]  # (box i, box j, centre)
+            near &= ((ii[:, None] >= w[:, 0]) & (ii[:, None] <= w[:, 1]))[:, None, :]  # each centre's own window
+            near &= ((jj[:, None] >= w[:, 2]) & (jj[:, None] <= w[:, 3]))[None, :, :]
+            a, b, c = np.nonzero(near)
+            boxes = ii[a] * ny_ + jj[b]
+            counts, starts = self.box_count[boxes], self.box_start[boxes]
+            plain = (counts == 1) & ~piece_mask[np.minimum(starts, self.n_cells - 1)]
+            pair_centres.append(c[plain] + k)
+            pair_cells.append(starts[plain])
+            cut = ~plain & (counts > 0)
+            if corner:  # the farthest corner of the box inside the disk: every piece meets it
+                fx = np.maximum(cx[c] - bx[a], bx[a] + hx - cx[c])
+                fy = np.maximum(cy[c] - by[b], by[b] + hy - cy[c])
+                inside = cut & (fx * fx + fy * fy < r * r)
+                n = counts[inside]
+                pair_centres.append(np.repeat(c[inside] + k, n))
+                offsets = np.arange(int(n.sum())) - np.repeat(np.cumsum(n) - n, n)  # 0 .. n-1 within each box
+                pair_cells.append(np.repeat(starts[inside], n) + offsets)
+                cut &= ~inside
+            for centre, st, n in zip((c[cut] + k).tolist(), starts[cut].tolist(), counts[cut].tolist(), strict=True):
+                point = shapely.points(pts[centre])
+                for cid in range(st, st + n):
+                    if cid not in self.pieces or bool(shapely.distance(self.pieces[cid], point) < r):
+                        found[centre].append(cid)
+        centres = np.concatenate(pair_centres) if pair_centres else np.zeros(0, dtype=np.int64)
+        cells = np.concatenate(pair_cells) if pair_cells else np.zeros(0, dtype=np.int64)
+        order = np.argsort(centres, kind="stable")
+        bounds = np.searchsorted(centres[order], np.arange(len(pts) + 1))
+        cells = cells[order].tolist()
+        return [frozenset(cells[bounds[m] : bounds[m + 1]]).union(found[m]) for m in range(len(pts))]
+
     def _disks_union(self, pts: np.ndarray, r: float, i0: int, i1: int, j0: int, j1: int) -> frozenset[int]:
         """Cells of the box window ``[i0, i1] x [j0, j1]`` meeting a disk of radius ``r`` (margin already taken)
         around some point of ``pts``, vectorised over boxes and points; cut boxes check each piece exactly."""

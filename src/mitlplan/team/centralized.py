@@ -135,23 +135,23 @@ def _cost_to_go(model, i, automaton, *, horizon, reach, budget, tables: bool = T
 
 def _target_indices(model, i, cells, specs, index) -> list[np.ndarray] | None:
     """Per cell of ``cells``: the positions in ``index`` of its ``Post_i`` targets (None if one is missing)."""
+    posts = model.post_each(i, cells, specs) if model.post_each is not None else [model.post(i, c, specs)
+                                                                                  for c in cells]  # fmt: skip
+    out = []
     if index and all(isinstance(c, (int, np.integer)) for c in index) and 0 <= min(index) and max(index) < 4 * len(
             index) + 1024:  # small non-negative integer cells (decomposition ids): one array lookup per cell
         lookup = np.full(max(index) + 2, -1, dtype=np.int64)
         lookup[np.fromiter(index, dtype=np.int64, count=len(index))] = np.fromiter(index.values(), dtype=np.int64,
                                                                                    count=len(index))  # fmt: skip
-        out = []
-        for c in cells:
-            post = model.post(i, c, specs)
+        for post in posts:
             ids = np.fromiter(post, dtype=np.int64, count=len(post))
             ids = lookup[np.minimum(np.maximum(ids, -1), len(lookup) - 1)]  # -1: outside the reachable cells
             if len(ids) and ids.min() < 0:
                 return None
             out.append(ids)
         return out
-    out = []
-    for c in cells:
-        ids = [index.get(t) for t in model.post(i, c, specs)]
+    for post in posts:
+        ids = [index.get(t) for t in post]
         if None in ids:
             return None
         out.append(np.asarray(ids, dtype=np.int64))

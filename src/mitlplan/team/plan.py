@@ -400,6 +400,13 @@ class Problem:
             offset, grown = neighbour_sum(specs)
             return dec.cells_in_disks((1 - len(specs) * hf) * xg[sorted(cells)] + offset, grown)
 
+        def post_each(i: int, cells, specs: tuple) -> list:
+            # over_post of many cells at once: the balls share their radius and offset (one batched disk query)
+            if len(cells) < 8 or dec.dim != 2 or not any(isinstance(s, frozenset) and len(s) > 1 for s in specs):
+                return [post(i, c, specs) for c in cells]
+            offset, grown = neighbour_sum(specs)
+            return dec.cells_in_disks_each((1 - len(specs) * hf) * xg[list(cells)] + offset, grown)
+
         label_cache: dict[tuple[int, int], frozenset] = {}
 
         def label(i: int, cell: int) -> frozenset:
@@ -408,7 +415,7 @@ class Problem:
                 found = label_cache[(i, cell)] = abstractions[i].label(cell)
             return found
 
-        return TeamModel(self.names, neighbors, self.start_cells(), self.dt, post, label, post_union)
+        return TeamModel(self.names, neighbors, self.start_cells(), self.dt, post, label, post_union, post_each)
 
 
 def _sampled_word(problem: Problem, i: int, cells: Sequence[int], loop_start: int | None) -> TimedWord:

@@ -73,6 +73,9 @@ class TeamModel:
     post_union : callable, optional
         ``post_union(i, cells, specs)``: the union of ``post(i, cell, specs)`` over ``cells``, computed at once
         (used for the reachable cells; default: the union of the single calls).
+    post_each : callable, optional
+        ``post_each(i, cells, specs)``: the list ``[post(i, cell, specs) for cell in cells]``, computed at once
+        (used for the centralized search's estimates; default: the single calls).
 
     Examples
     --------
@@ -92,6 +95,7 @@ class TeamModel:
     post: Callable[[int, Cell, tuple], frozenset]
     label: Callable[[int, Cell], frozenset]
     post_union: Callable[[int, frozenset, tuple], frozenset] | None = None  # the union of post over many cells
+    post_each: Callable[[int, Sequence, tuple], list] | None = None  # post of each of many cells
 
     @property
     def n_agents(self) -> int:
