@@ -132,6 +132,18 @@ def _cheapest_per_row(words: np.ndarray, g: np.ndarray) -> np.ndarray:
     return np.sort(order[new])
 
 
+def agent_moves(model, automaton, h, i: int, cell, specs: tuple, config, k: int, delay: int) -> list[tuple]:
+    """Agent ``i``'s moves at step ``k``: ``(target, next configuration, h at k + 1)`` for every target of
+    ``Post_i(cell, specs)`` and automaton step on its label, those from which the agent cannot finish left out."""
+    out = []
+    for target in sorted(model.post(i, cell, specs)):
+        for nxt in automaton.successors(config, delay, model.label(i, target)):
+            value = h(((target, k + 1), nxt))
+            if value < _INF:
+                out.append((target, nxt, value))
+    return out
+
+
 class _Moves:
     """Each agent's moves per (step, own cell, neighbour cells, configuration), as flat arrays per batch."""
 
@@ -146,18 +158,13 @@ class _Moves:
         """Targets, next configurations and their cost-to-go (moves that cannot finish left out)."""
         found = self.cache.get((i, k, key))
         if found is None:
-            ids, model = self.ids, self.model
-            aut, h = ids.automata[i], self.heuristics[i]
-            config = ids.configs[i][key[-1]]
+            ids = self.ids
             specs = tuple(ids.cells[c] for c in key[1:-1])
-            targets, nexts, values = [], [], []
-            for target in sorted(model.post(i, ids.cells[key[0]], specs)):
-                for nxt in aut.successors(config, self.delay, model.label(i, target)):
-                    value = h(((target, k + 1), nxt))
-                    if value < _INF:
-                        targets.append(ids.cell(target))
-                        nexts.append(ids.config(i, nxt))
-                        values.append(int(value))
+            moves = agent_moves(self.model, ids.automata[i], self.heuristics[i], i, ids.cells[key[0]], specs,
+                                ids.configs[i][key[-1]], k, self.delay)  # fmt: skip
+            targets = [ids.cell(t) for t, _q, _v in moves]
+            nexts = [ids.config(i, q) for _t, q, _v in moves]
+            values = [int(v) for _t, _q, v in moves]
             if len(ids.cells) > self.max_cells or len(ids.configs[i]) > 1 << _CONFIG_BITS:
                 raise Declined(f"more than {self.max_cells} cells or 2**{_CONFIG_BITS} configurations")
             found = self.cache[(i, k, key)] = (targets, nexts, values)

@@ -17,7 +17,7 @@ import numpy as np
 
 from ..automata.alternating import FormulaAutomaton  # noqa: F401 - used by the doctests
 from ..wts.search import Budget, lasso_search
-from .batched import Declined, batched_search
+from .batched import Declined, agent_moves, batched_search
 from .synthesis import JointRun, SynthesisOutcome, TeamModel, _AgentContext, reachable_cells  # noqa: F401
 
 
@@ -179,7 +179,8 @@ def _cost_to_go_tables(ctx: _AgentContext, budget):
         for c in row:
             labels.setdefault(model.label(i, c), None)
     label_list = list(labels)
-    label_of = [np.array([label_list.index(model.label(i, c)) for c in row], dtype=np.int64) for row in cells]
+    label_number = {lab: n for n, lab in enumerate(label_list)}
+    label_of = [np.array([label_number[model.label(i, c)] for c in row], dtype=np.int64) for row in cells]
     # configurations reachable under any of the agent's labels, with their successors per label
     configs = list(dict.fromkeys(aut.initial(model.label(i, model.initial[i]))))
     config_index = {q: n for n, q in enumerate(configs)}
@@ -329,8 +330,7 @@ def _operator_decomposition(model, automata, heuristics, horizon, delay):
     in a relaxation, so the sum stays admissible and consistent.
     """
     n = model.n_agents
-    neighbors, post, label = model.neighbors, model.post, model.label
-    inf = float("inf")
+    neighbors = model.neighbors
     # agent i's moves from (cell, neighbour cells, configuration) at step k: (target, next configuration, its
     # heuristic at k + 1), moves that cannot finish dropped (h = inf); shared by every joint node that agrees there
     moves_of: dict = {}
@@ -340,14 +340,7 @@ def _operator_decomposition(model, automata, heuristics, horizon, delay):
         key = (i, cell, specs, config, k)
         found = moves_of.get(key)
         if found is None:
-            aut, h = automata[i], heuristics[i]
-            found = []
-            for target in sorted(post(i, cell, specs)):
-                for nxt in aut.successors(config, delay, label(i, target)):
-                    value = h(((target, k + 1), nxt))
-                    if value < inf:
-                        found.append((target, nxt, value))
-            moves_of[key] = found
+            found = moves_of[key] = agent_moves(model, automata[i], heuristics[i], i, cell, specs, config, k, delay)
         return found
 
     def successors(node):

@@ -393,19 +393,23 @@ class Problem:
                     return over_post(i, cell, specs)
             return abstractions[i].post_fast(cell, specs)
 
-        def post_union(i: int, cells: frozenset, specs: tuple) -> frozenset:
-            # over_post of every cell at once: the balls share their radius and offset (one batched disk query)
+        def balls(cells, specs: tuple):
+            # over_post of many cells at once shares the radius and the offset of its balls (one batched disk
+            # query); None when single calls are the way (few cells, exact neighbour cells, not 2-D)
             if len(cells) < 8 or dec.dim != 2 or not any(isinstance(s, frozenset) and len(s) > 1 for s in specs):
-                return frozenset().union(*(post(i, c, specs) for c in cells))
+                return None
             offset, grown = neighbour_sum(specs)
-            return dec.cells_in_disks((1 - len(specs) * hf) * xg[sorted(cells)] + offset, grown)
+            return (1 - len(specs) * hf) * xg[list(cells)] + offset, grown
+
+        def post_union(i: int, cells: frozenset, specs: tuple) -> frozenset:
+            found = balls(cells, specs)
+            if found is None:
+                return frozenset().union(*(post(i, c, specs) for c in cells))
+            return dec.cells_in_disks(*found)
 
         def post_each(i: int, cells, specs: tuple) -> list:
-            # over_post of many cells at once: the balls share their radius and offset (one batched disk query)
-            if len(cells) < 8 or dec.dim != 2 or not any(isinstance(s, frozenset) and len(s) > 1 for s in specs):
-                return [post(i, c, specs) for c in cells]
-            offset, grown = neighbour_sum(specs)
-            return dec.cells_in_disks_each((1 - len(specs) * hf) * xg[list(cells)] + offset, grown)
+            found = balls(cells, specs)
+            return [post(i, c, specs) for c in cells] if found is None else dec.cells_in_disks_each(*found)
 
         label_cache: dict[tuple[int, int], frozenset] = {}
 
