@@ -50,7 +50,8 @@ def paper_plan() -> TeamPlan:
 
 @pytest.fixture(scope="session")
 def tiny_plan() -> TeamPlan:
-    plan = synthesize(parse_scenario(TINY).problem())
+    # the paper's transition law only: this plan then fails |v| <= v_max, which the report must show
+    plan = synthesize(parse_scenario(TINY).problem(), realisation="law")
     assert plan.status == "solved"
     return plan
 
@@ -262,6 +263,15 @@ def test_write_figures_tiny(tiny_out, tiny_plan):
     assert tiny_plan.problem.R is None and "No R given" in page
     assert "check(s) failed" in page and "needs |v|" in page
     assert "!hazard held throughout, window [0, 1.4]" in page
+
+
+def test_report_of_a_plan_realised_by_optimal_inputs(tmp_path):
+    plan = synthesize(parse_scenario(TINY).problem())  # auto: the law fails, the optimal inputs pass
+    assert plan.verified and plan.simulation.method == "optimal"
+    written = report.write_figures(plan, tmp_path, animation=False)
+    page = (tmp_path / "report.html").read_text()
+    assert "report.html" in [p.name for p in written] and "check(s) failed" not in page
+    assert "optimal inputs" in page and "optimal inputs" in plan.summary()
 
 
 def test_write_figures_without_animation_and_report(tmp_path, tiny_plan):

@@ -128,7 +128,7 @@ def _solve(scenario, args) -> int:
     with search_progress(f"building {scenario.name}", quiet=args.quiet) as progress:
         problem = scenario.problem(progress=progress)
     options = scenario.synthesis_options()
-    for key in ("strategy", "max_states", "timeout"):
+    for key in ("strategy", "max_states", "timeout", "realisation"):
         value = getattr(args, key, None)
         if value is not None:
             options[key] = value
@@ -235,6 +235,9 @@ def build_parser() -> argparse.ArgumentParser:
     p.add_argument("--strategy", choices=["auto", "paper", "best_response", "prioritized", "centralized"], default=None)
     p.add_argument("--max-states", type=int, default=None)
     p.add_argument("--timeout", type=float, default=None, help="seconds")
+    p.add_argument("--realisation", choices=["auto", "law", "optimal"], default=None,
+                   help="closed-loop inputs: the paper's transition law, the optimal inputs, or the law then the "
+                        "optimal inputs when the law fails (auto)")  # fmt: skip
     p.set_defaults(func=_cmd_solve)
 
     p = sub.add_parser("demo", help="solve the built-in example (the paper's three agents) and verify it")

@@ -122,13 +122,15 @@ class SynthesisSpec(_Strict):
     Examples
     --------
     >>> SynthesisSpec().model_dump()
-    {'strategy': 'auto', 'max_states': 2000000, 'timeout': None, 'runs_per_agent': 20, 'max_combinations': 2000}
+    {'strategy': 'auto', 'max_states': 2000000, 'timeout': None, 'runs_per_agent': 20, 'max_combinations': 2000, \
+'realisation': 'auto'}
     """
     strategy: Literal["auto", "paper", "best_response", "prioritized", "centralized"] = "auto"
     max_states: int | None = Field(default=2_000_000, gt=0)
     timeout: float | None = Field(default=None, gt=0)
     runs_per_agent: int = Field(default=20, gt=0)
     max_combinations: int = Field(default=2000, gt=0)
+    realisation: Literal["auto", "law", "optimal"] = "auto"
 
 
 class ScenarioSpec(_Strict):
@@ -305,7 +307,7 @@ class Scenario:
         Returns
         -------
         dict
-            ``strategy``, ``max_states``, ``timeout``, ``runs_per_agent``, ``max_combinations``.
+            ``strategy``, ``max_states``, ``timeout``, ``runs_per_agent``, ``max_combinations``, ``realisation``.
 
         Examples
         --------

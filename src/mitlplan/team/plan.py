@@ -22,7 +22,8 @@ from functools import lru_cache
 import numpy as np
 
 from ..abstraction.decomposition import Decomposition
-from ..abstraction.transitions import AgentAbstraction
+from ..abstraction.transitions import AgentAbstraction, TransitionError
+from ..control.optimal import optimal_inputs
 from ..control.simulate import simulate
 from ..dynamics.bounds import ParameterReport, check_parameters
 from ..dynamics.coupled import CoupledSystem
@@ -441,6 +442,7 @@ def synthesize(
     runs_per_agent: int = 20,
     max_combinations: int = 2000,
     simulate_method: str = "exact",
+    realisation: str = "auto",
     progress=None,
 ) -> TeamPlan:
     """Solve ``problem`` (steps 1-5) and verify the plan; infeasibility and exhausted budgets are statuses.
@@ -462,6 +464,9 @@ def synthesize(
         Combinations of individual runs checked for consistency.
     simulate_method : str, optional
         ``"exact"`` (default) or ``"ivp"``.
+    realisation : str, optional
+        How the plan is realised in the closed loop (see :func:`verify_run`): ``"auto"`` (default), ``"law"`` or
+        ``"optimal"``.
     progress : callable, optional
         Called with search statistics during the search, then with the step number during the simulation.
 
@@ -495,6 +500,7 @@ def synthesize(
     """
     if strategy not in STRATEGIES:
         raise ScenarioError(f"strategy must be one of {', '.join(STRATEGIES)}, got {strategy!r}")
+    _check_realisation(realisation)
     t0 = time.perf_counter()
     model = problem.team_model()
     formulas = [a.formula for a in problem.agents]
@@ -512,13 +518,18 @@ def synthesize(
         message = _explain_infeasible(problem, model, outcome.reach)
         return TeamPlan("infeasible", outcome.method, problem, stats=stats, message=message)
     return verify_run(problem, outcome.run, method=outcome.method, stats=stats, model=model,
-                      simulate_method=simulate_method, progress=progress)  # fmt: skip
+                      simulate_method=simulate_method, realisation=realisation, progress=progress)  # fmt: skip
 
 
 def verify_run(problem: Problem, run: JointRun, *, method: str = "given", stats: dict | None = None, model=None,
-               simulate_method: str = "exact", progress=None) -> TeamPlan:  # fmt: skip
+               simulate_method: str = "exact", realisation: str = "auto", progress=None) -> TeamPlan:  # fmt: skip
     """Step 5 for a joint run found by any means: consistency, closed-loop simulation, and each agent's formula
     on its sampled word; the result is a solved :class:`TeamPlan` whose ``verification`` lists every failure.
+
+    ``realisation="law"`` applies the paper's transition law (:mod:`mitlplan.control.feedback`) in every step;
+    ``"optimal"`` the inputs of least ``max |v_i| / v_max`` for the whole run (:mod:`mitlplan.control.optimal`);
+    ``"auto"`` (default) the law, and the optimal inputs instead when the law fails the closed-loop checks and they
+    pass. ``stats["realisation"]`` records which was used and the largest input ratio of each one tried.
 
     Parameters
     ----------
@@ -533,7 +544,9 @@ def verify_run(problem: Problem, run: JointRun, *, method: str = "given", stats:
     model : TeamModel, optional
         ``problem.team_model()`` when already built.
     simulate_method : str, optional
-        ``"exact"`` (default) or ``"ivp"``.
+        ``"exact"`` (default) or ``"ivp"``, for the transition law.
+    realisation : str, optional
+        ``"auto"`` (default), ``"law"`` or ``"optimal"`` (above).
     progress : callable, optional
         Passed to the simulation.
 
@@ -554,9 +567,12 @@ def verify_run(problem: Problem, run: JointRun, *, method: str = "given", stats:
         # point does not depend on where in the cell it starts), so every input ever applied is simulated.
         cells_seq = run.cells + run.cells[run.loop_start :] + (run.cells[run.loop_start],)
     x0 = np.array([a.start for a in problem.agents], dtype=float)
-    sim = simulate(problem.system, problem.decomposition, cells_seq, x0, lam=problem.lam, dt=problem.dt,
-                   method=simulate_method, R=problem.R, bound=problem.bound, progress=progress)  # fmt: skip
+    sim = _realise(problem, run, cells_seq, x0, realisation, simulate_method, stats, progress)
     failures += sim.failures(problem.names)
+    tried = stats["realisation"]
+    if sim.method != "optimal" and "optimal_inputs_max_ratio" in tried:
+        failures.append(f"the optimal inputs (mitlplan.control.optimal) need |v| = "
+                        f"{tried['optimal_inputs_max_ratio']:.4g} v_max")  # fmt: skip
     stats["stage_seconds"]["simulation"] = round(time.perf_counter() - t1, 6)
     reports = []
     ratios = sim.max_input_ratio
@@ -570,6 +586,43 @@ def verify_run(problem: Problem, run: JointRun, *, method: str = "given", stats:
         reports.append(AgentReport(a.name, a.formula, actual, word, ok, met_time(a.formula, word) if ok else None,
                                    float(ratios[i])))  # fmt: skip
     return TeamPlan("solved", method, problem, run, tuple(reports), sim, stats, tuple(failures))
+
+
+REALISATIONS = ("auto", "law", "optimal")
+
+
+def _check_realisation(realisation: str) -> None:
+    if realisation not in REALISATIONS:
+        raise ScenarioError(f"realisation must be one of {', '.join(map(repr, REALISATIONS))}, got {realisation!r}")
+
+
+def _realise(problem: Problem, run: JointRun, cells_seq, x0, realisation, simulate_method, stats, progress):
+    """The closed-loop simulation of ``verify_run``: the transition law, the optimal inputs, or both (``auto``)."""
+    _check_realisation(realisation)
+    record: dict = {}
+    stats["realisation"] = record
+    law = None
+    if realisation != "optimal":
+        law = simulate(problem.system, problem.decomposition, cells_seq, x0, lam=problem.lam, dt=problem.dt,
+                       method=simulate_method, R=problem.R, bound=problem.bound, progress=progress)  # fmt: skip
+        record["transition_law_max_ratio"] = round(float(law.max_input_ratio.max(initial=0.0)), 6)
+        record["used"] = "transition law"
+        if realisation == "law" or law.ok:
+            return law
+    one_period = run.cells if run.loop_start is None else run.cells + (run.cells[run.loop_start],)
+    try:  # a lasso: the loop's inputs repeat, simulated over the same two periods as the law
+        best = optimal_inputs(problem.system, problem.decomposition, one_period, x0, dt=problem.dt,
+                              loop_start=run.loop_start, loop_periods=2)  # fmt: skip
+    except TransitionError as exc:
+        if law is None:
+            raise
+        record["optimal_inputs"] = str(exc)
+        return law
+    record["optimal_inputs_max_ratio"] = round(float(best.max_input_ratio.max(initial=0.0)), 6)
+    if law is None or best.ok:
+        record["used"] = "optimal inputs"
+        return best
+    return law
 
 
 def _explain_infeasible(problem: Problem, model: TeamModel, reach: list | None = None) -> str:

@@ -310,6 +310,10 @@ class TeamPlan:
                              f"{ratio:>14}")  # fmt: skip
         for failure in self.verification:
             lines.append(f"check failed: {failure}")
+        used = (self.stats or {}).get("realisation", {}).get("used")
+        if used == "optimal inputs":
+            lines.append(f"closed loop: optimal inputs (the transition law needs "
+                         f"{self.stats['realisation']['transition_law_max_ratio']:.3f} v_max)")  # fmt: skip
         st = self.stats
         if st:
             lines.append(f"product states {st.get('product_states')}, {st.get('seconds')} s search, "

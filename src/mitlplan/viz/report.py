@@ -364,6 +364,8 @@ def report_html(plan, figures: list[_Figure] = (), gif: bytes | None = None, *, 
     report = p.parameter_report()
     cert = ('<span class="badge ok">certified parameters</span>' if report is not None and report.ok else
             f'<span class="badge warn">{_e(p.mode)} mode, parameters not certified</span>')  # fmt: skip
+    used = (plan.stats or {}).get("realisation", {}).get("used")
+    realised = f'<span class="badge info">closed loop: {_e(used)}</span>' if used else ""
     parts = [
         "<!DOCTYPE html>",
         '<html lang="en"><head><meta charset="utf-8">',
@@ -372,7 +374,7 @@ def report_html(plan, figures: list[_Figure] = (), gif: bytes | None = None, *, 
         f"<title>mitlplan report: {_e(name)}</title>",
         f"<style>{CSS}</style></head><body><main>",
         f"<h1>mitlplan report: {_e(name)}</h1>",
-        f'<p class="sub">{status}{cert}<span class="badge info">{_e(plan.method)}</span></p>',
+        f'<p class="sub">{status}{cert}<span class="badge info">{_e(plan.method)}</span>{realised}</p>',
         _scenario_section(plan),
         _parameters_section(plan),
         _agents_section(plan),

@@ -1,0 +1,277 @@
+"""Input-optimal realisation of a joint run: the least input bound with which the team follows the planned cells.
+
+Beyond the paper. The transition law of :mod:`mitlplan.control.feedback` cancels the coupling and re-imposes it at
+the cells' reference points, so its input carries ``F - f_i(x(t))``; for an agent with many neighbours that term
+alone can exceed ``v_max`` (a star's hub) although the planned cells are reachable. Here the whole joint run is
+realised at once. The inputs are piecewise constant on ``substeps`` equal parts of each step. For the linear
+dynamics (eq. system, ``x' = -L x + v`` per coordinate) the positions at the ends of the sub-steps are then affine
+in the inputs:
+
+    ``x_{s+1} = A x_s + B v_s``,   ``A = exp(-L h)``,   ``B = int_0^h exp(-L r) dr``,   ``h = dt / substeps``.
+
+The linear program ``min rho`` subject to ``x_i(k dt)`` in (a convex part of) the planned cell ``joint_cells[k][i]``,
+shrunk by ``margin``, for every ``k >= 1``, and ``v_i`` in the regular polygon with ``sides`` vertices inscribed in
+the disk of radius ``rho v_max`` (a cube of half-width ``rho v_max / sqrt(dim)`` above two dimensions), solved with
+HiGHS (:func:`scipy.optimize.linprog`), gives inputs with ``|v_i| <= rho v_max``. For a lasso the state at the end of
+the run must equal the state at the loop start, so the loop's inputs repeat forever.
+
+Nothing from the program is trusted: the inputs are applied to the dynamics again (matrix exponentials, exact up to
+floating point), the positions at every ``k dt`` are located in the decomposition and ``|v_i|`` is measured, exactly as
+for the transition law; the result is an ordinary :class:`~mitlplan.control.simulate.SimulationResult` with
+``method == "optimal"`` and no laws. It is an open-loop input sequence for the nominal model, not a feedback law.
+"""
+
+from __future__ import annotations
+
+from collections.abc import Sequence
+
+import numpy as np
+from scipy.linalg import expm
+from scipy.optimize import linprog
+from scipy.sparse import coo_matrix, csr_matrix, vstack
+
+from ..abstraction.decomposition import Decomposition
+from ..abstraction.transitions import TransitionError, read_lam_dt
+from ..dynamics.coupled import CoupledSystem
+from .simulate import SimulationResult, _crossed, _read_plan
+
+MAX_VARIABLES = 200_000  # inputs in one linear program (sub-steps x agents x dim)
+
+
+def optimal_inputs(system: CoupledSystem, decomposition: Decomposition, joint_cells: Sequence, x0: object, *,
+                   dt: object, loop_start: int | None = None, loop_periods: int = 1, substeps: int = 2,
+                   sides: int = 16, margin: float = 0.02, samples_per_step: int = 20) -> SimulationResult:
+    """Inputs of least ``max |v_i| / v_max`` that put every agent in its planned cell at every ``k dt``, simulated.
+
+    Parameters
+    ----------
+    system : CoupledSystem
+        The system.
+    decomposition : Decomposition
+        The cells.
+    joint_cells : sequence of tuple of int
+        The planned cells of all agents at each ``k dt`` (``joint_cells[0]`` the start).
+    x0 : array_like
+        Start positions ``(N, dim)``, inside ``joint_cells[0]``.
+    dt : object
+        The time step.
+    loop_start : int, optional
+        For a lasso whose last entry repeats ``joint_cells[loop_start]``: the state at the end must equal the state
+        at ``loop_start`` (then the loop's inputs can be repeated forever).
+    loop_periods : int, optional
+        With ``loop_start``: how many loop periods the returned simulation covers (the loop's inputs repeated).
+    substeps : int, optional
+        Constant-input pieces per step (default 2).
+    sides : int, optional
+        Vertices of the polygon inscribed in the input disk (2-D; default 16).
+    margin : float, optional
+        Each planned cell is shrunk by this share of its smallest width (default 0.02).
+    samples_per_step : int, optional
+        Dense samples per step in the returned trajectory (rounded up to a multiple of ``substeps``).
+
+    Returns
+    -------
+    SimulationResult
+        ``method == "optimal"``; ``input_ratio`` and ``landed`` are measured on the simulated inputs.
+
+    Raises
+    ------
+    TransitionError
+        For a malformed plan or start, bad options, a program over ``MAX_VARIABLES`` inputs, or when the solver
+        fails.
+
+    Examples
+    --------
+    A hub steps right while both its leaves hold: the transition law needs more than ``v_max`` here (it cancels the
+    leaves' pull and re-imposes it at the cells' centres), the optimal inputs do not.
+
+    >>> from mitlplan.abstraction import decompose
+    >>> from mitlplan.control import simulate
+    >>> dec = decompose([(0, 6), (0, 1)], cell_size=1)
+    >>> system = CoupledSystem(3, [(0, 1), (0, 2)], v_max=2)
+    >>> plan = [(2, 1, 3), (3, 1, 3)]
+    >>> x0 = [[2.5, 0.5], [1.5, 0.5], [3.5, 0.5]]
+    >>> round(float(simulate(system, dec, plan, x0, lam=0.5, dt=1).max_input_ratio.max()), 3)
+    1.125
+    >>> res = optimal_inputs(system, dec, plan, x0, dt=1)
+    >>> res.ok, res.method, round(float(res.max_input_ratio.max()), 3)
+    (True, 'optimal', 0.407)
+    """
+    _, h = read_lam_dt(0, dt)  # validates dt > 0 and reads it exactly
+    for name, value, low in (("substeps", substeps, 1), ("sides", sides, 4), ("samples_per_step", samples_per_step, 1),
+                             ("loop_periods", loop_periods, 1)):  # fmt: skip
+        if isinstance(value, bool) or not isinstance(value, int) or value < low:
+            raise TransitionError(f"{name} must be an integer >= {low}, got {value!r}")
+    if not (isinstance(margin, int | float) and 0 <= margin < 0.5):
+        raise TransitionError(f"margin must be a number in [0, 0.5), got {margin!r}")
+    plan = _read_plan(system, decomposition, joint_cells)
+    x = np.asarray(x0, dtype=float)
+    n, dim = system.n_agents, system.dim
+    if x.shape != (n, dim):
+        raise TransitionError(f"x0 must have shape ({n}, {dim}), got {x.shape}")
+    start_cells = decomposition.cells_at(x)
+    if not np.array_equal(start_cells, plan[0]):
+        bad = [str(system.names[i]) for i in range(n) if start_cells[i] != plan[0][i]]
+        raise TransitionError(f"x0 puts agent(s) {', '.join(bad)} outside the starting cells")
+    n_steps = plan.shape[0] - 1
+    if loop_start is not None and not (0 <= loop_start < n_steps and tuple(plan[-1]) == tuple(plan[loop_start])):
+        raise TransitionError(f"loop_start must index an earlier step whose cells the last step repeats, got "
+                              f"{loop_start!r}")  # fmt: skip
+    m = substeps
+    n_sub = n_steps * m
+    if n_sub * n * dim > MAX_VARIABLES:
+        raise TransitionError(f"the program would have {n_sub * n * dim} inputs, more than {MAX_VARIABLES}; "
+                              "use fewer substeps or a shorter run")  # fmt: skip
+    hs = float(h) / m
+    A, B = _discretise(system.laplacian, hs)
+    inputs = _solve(A, B, x, plan, decomposition, system.v_max, m, sides, margin, loop_start) if n_steps else None
+    if loop_start is not None and loop_periods > 1:
+        plan = np.concatenate([plan] + [plan[loop_start + 1 :]] * (loop_periods - 1))
+        inputs = np.concatenate([inputs] + [inputs[loop_start * m :]] * (loop_periods - 1))
+        n_steps = plan.shape[0] - 1
+    q = -(-samples_per_step // m)  # dense points per sub-step
+    fractions = np.linspace(0.0, hs, q + 1)
+    parts = [_discretise(system.laplacian, float(r)) for r in fractions]
+    ts, xs, vs, steps, samples, crossed = [], [], [], [], [x.copy()], []
+    ratio = np.zeros((n_steps, n))
+    for k in range(n_steps):
+        tk, xk, vk = [], [], []
+        for s in range(m):
+            u = inputs[k * m + s]
+            t0 = float(k * h) + s * hs
+            for r, (Ar, Br) in zip(fractions if s == 0 else fractions[1:], parts if s == 0 else parts[1:],
+                                   strict=True):  # fmt: skip
+                tk.append(t0 + float(r))
+                xk.append(Ar @ x + Br @ u)
+                vk.append(u)
+            x = xk[-1]
+        tk[-1] = float((k + 1) * h)
+        xk_arr, vk_arr = np.stack(xk), np.stack(vk)
+        ts.append(np.array(tk))
+        xs.append(xk_arr)
+        vs.append(vk_arr)
+        steps.append(np.full(len(tk), k))
+        ratio[k] = np.linalg.norm(vk_arr, axis=2).max(axis=0) / system.v_max
+        crossed.append(tuple(_crossed(decomposition, xk_arr[:, i, :]) for i in range(n)))
+        samples.append(x.copy())
+    samples_arr = np.stack(samples)
+    sample_cells = decomposition.cells_at(samples_arr.reshape(-1, dim)).reshape(plan.shape)
+    return SimulationResult(
+        t=np.concatenate(ts) if ts else np.array([0.0]), x=np.concatenate(xs) if xs else samples_arr[:1].copy(),
+        v=np.concatenate(vs) if vs else np.zeros_like(samples_arr[:1]), step=np.concatenate(steps) if steps else
+        np.zeros(1, dtype=np.int64), sample_times=tuple(k * h for k in range(n_steps + 1)), samples=samples_arr,
+        planned_cells=plan, sample_cells=sample_cells, landed=sample_cells == plan, crossed=tuple(crossed),
+        input_ratio=ratio, laws=tuple(() for _ in range(n_steps)), v_max=system.v_max, method="optimal",
+        certificate=None,
+    )  # fmt: skip
+
+
+def _discretise(laplacian: np.ndarray, h: float) -> tuple[np.ndarray, np.ndarray]:
+    """``(exp(-L h), int_0^h exp(-L r) dr)`` from one exponential of the augmented matrix ``[[-L, I], [0, 0]]``."""
+    n = laplacian.shape[0]
+    aug = np.zeros((2 * n, 2 * n))
+    aug[:n, :n] = -laplacian
+    aug[:n, n:] = np.eye(n)
+    e = expm(aug * h)
+    return e[:n, :n], e[:n, n:]
+
+
+def _cell_halfspaces(decomposition: Decomposition, cell_id: int, margin: float) -> tuple[np.ndarray, np.ndarray]:
+    """``(G, g)`` with ``G y <= g`` a convex part of the cell, shrunk by ``margin`` of its smallest width."""
+    cell = decomposition.cell(cell_id)
+    dim = decomposition.dim
+    if cell.is_box:
+        lo = np.array([b[0] for b in cell.bounds])
+        hi = np.array([b[1] for b in cell.bounds])
+        pad = margin * float((hi - lo).min())
+        eye = np.eye(dim)
+        return np.vstack([eye, -eye]), np.concatenate([hi - pad, -(lo + pad)])
+    poly = cell.geometry  # a 2-D piece cut by a region boundary
+    width = min(poly.bounds[2] - poly.bounds[0], poly.bounds[3] - poly.bounds[1])
+    if poly.convex_hull.area - poly.area <= 1e-9 * poly.area:
+        ring = np.asarray(poly.exterior.coords)[:-1]
+        if _signed_area(ring) < 0:
+            ring = ring[::-1]
+        edge = np.roll(ring, -1, axis=0) - ring
+        normal = np.stack([edge[:, 1], -edge[:, 0]], axis=1)  # outward for a counter-clockwise ring
+        length = np.linalg.norm(normal, axis=1)
+        keep = length > 0
+        normal, ring, length = normal[keep] / length[keep, None], ring[keep], length[keep]
+        return normal, np.einsum("ij,ij->i", normal, ring) - margin * width
+    # not convex: the largest axis-aligned square around the reference point that stays inside
+    from shapely.geometry import Point
+
+    c = np.array(cell.centre)
+    half = poly.exterior.distance(Point(*c)) / np.sqrt(2) * (1 - 2 * margin)
+    eye = np.eye(2)
+    return np.vstack([eye, -eye]), np.concatenate([c + half, -(c - half)])
+
+
+def _signed_area(ring: np.ndarray) -> float:
+    x, y = ring[:, 0], ring[:, 1]
+    return 0.5 * float(np.dot(x, np.roll(y, -1)) - np.dot(y, np.roll(x, -1)))
+
+
+def _solve(A, B, x0, plan, decomposition, v_max, m, sides, margin, loop_start) -> np.ndarray:
+    """The linear program of the module docstring; returns the inputs ``(substeps total, N, dim)``."""
+    n_steps, n = plan.shape[0] - 1, plan.shape[1]
+    dim = x0.shape[1]
+    n_sub = n_steps * m
+    nv = n_sub * n * dim + 1  # inputs v[s, j, a] at (s * n + j) * dim + a, then rho
+    # reach[s] = A^(s-1-r) B for r < s (as an (n, n_sub * n) block): x_s = A^s x0 + reach[s] @ v (per coordinate)
+    powers = [np.eye(n)]
+    for _ in range(n_sub):
+        powers.append(A @ powers[-1])
+    step_blocks = [powers[p] @ B for p in range(n_sub)]
+
+    def position_rows(s: int) -> tuple[np.ndarray, np.ndarray]:
+        """``(M, c)``: ``x_s = M v + c``, with ``M`` of shape ``(n, dim, nv)`` and ``c`` ``(n, dim)``."""
+        coef = np.zeros((n, n_sub, n))
+        for r in range(s):
+            coef[:, r, :] = step_blocks[s - 1 - r]
+        full = np.zeros((n, dim, n_sub, n, dim))
+        for a in range(dim):
+            full[:, a, :, :, a] = coef
+        return np.concatenate([full.reshape(n, dim, -1), np.zeros((n, dim, 1))], axis=2), powers[s] @ x0
+
+    rows, rhs = [], []
+    for k in range(1, n_steps + 1):
+        M, c = position_rows(k * m)
+        for i in range(n):
+            G, g = _cell_halfspaces(decomposition, int(plan[k][i]), margin)
+            rows.append(G @ M[i])
+            rhs.append(g - G @ c[i])
+    A_ub = [csr_matrix(np.vstack(rows))]
+    b_ub = [np.concatenate(rhs)]
+    # |v| <= rho v_max: an inscribed polygon (2-D), the interval (1-D), an inscribed cube (higher)
+    if dim == 2:
+        angle = 2 * np.pi * np.arange(sides) / sides
+        dirs = np.stack([np.cos(angle), np.sin(angle)], axis=1)
+        reach = v_max * np.cos(np.pi / sides)
+    else:
+        dirs = np.vstack([np.eye(dim), -np.eye(dim)])
+        reach = v_max / np.sqrt(dim)
+    n_in = n_sub * n
+    p = len(dirs)
+    row = np.repeat(np.arange(n_in * p), dim + 1)
+    col = np.empty((n_in, p, dim + 1), dtype=np.int64)
+    val = np.empty((n_in, p, dim + 1))
+    col[:, :, :dim] = (np.arange(n_in) * dim)[:, None, None] + np.arange(dim)[None, None, :]
+    col[:, :, dim] = nv - 1
+    val[:, :, :dim] = dirs[None, :, :]
+    val[:, :, dim] = -reach
+    A_ub.append(coo_matrix((val.ravel(), (row, col.ravel())), shape=(n_in * p, nv)).tocsr())
+    b_ub.append(np.zeros(n_in * p))
+    A_eq = b_eq = None
+    if loop_start is not None:  # x at the end = x at the loop start
+        M_end, c_end = position_rows(n_sub)
+        M_loop, c_loop = position_rows(loop_start * m)
+        A_eq = csr_matrix((M_end - M_loop).reshape(n * dim, nv))
+        b_eq = (c_loop - c_end).ravel()
+    cost = np.zeros(nv)
+    cost[-1] = 1.0
+    res = linprog(cost, A_ub=vstack(A_ub).tocsr(), b_ub=np.concatenate(b_ub), A_eq=A_eq, b_eq=b_eq,
+                  bounds=[(None, None)] * (nv - 1) + [(0, None)], method="highs")  # fmt: skip
+    if res.status != 0:
+        raise TransitionError(f"the input program failed: {res.message}")
+    return res.x[:-1].reshape(n_sub, n, dim)
