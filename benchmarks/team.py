@@ -220,6 +220,9 @@ def run_strategy(problem, strategy: str, timeout: float) -> dict:
         "states": st.get("product_states"),
         "stages": stages,
         "rate": (st.get("product_states") or 0) / central if central and strategy == "centralized" else None,
+        "realised_by": st.get("realisation", {}).get("used"),
+        "law_ratio": st.get("realisation", {}).get("transition_law_max_ratio"),
+        "optimal_ratio": st.get("realisation", {}).get("optimal_inputs_max_ratio"),
     }
 
 
@@ -242,8 +245,11 @@ def run_decentralized(problem, which: str, timeout: float) -> dict:
         return {"status": status, "seconds": seconds, "states": budget.states}
     plan = verify_run(problem, outcome.run, method=which, model=model)  # step 5, not timed
     status = "ok" if plan.verified else "ok*"
+    tried = plan.stats["realisation"]
     return {"status": status, "seconds": seconds, "states": budget.states, "failures": plan.verification,
-            "max_ratio": float(plan.simulation.max_input_ratio.max())}  # fmt: skip
+            "max_ratio": float(plan.simulation.max_input_ratio.max()), "realised_by": tried["used"],
+            "law_ratio": tried.get("transition_law_max_ratio"),
+            "optimal_ratio": tried.get("optimal_inputs_max_ratio")}  # fmt: skip
 
 
 def machine() -> str:
@@ -335,6 +341,7 @@ def main() -> None:
     cols = ("paper (1-3)", "best response", "prioritized", "centralized", "explicit")
     print(f"{'instance':<14} {'cells':>5} " + " ".join(f"{c:>26}" for c in cols))
     unverified: list[str] = []
+    optimal: list[str] = []  # verified only with the optimal inputs
     for n, graph, g in instances:
         data = family(n, graph, g)
         problem = parse_scenario(data).problem()
@@ -343,11 +350,20 @@ def main() -> None:
             r = run_decentralized(problem, which, args.timeout)
             cells.append(f"{r['status']} {r['seconds']:6.2f}s {r['states']:>8}")
             if r["status"] == "ok*":
-                unverified.append(f"{data['name']} {which}: max |v|/v_max {r['max_ratio']:.2f}")
+                unverified.append(f"{data['name']} {which}: max |v|/v_max {r['law_ratio']:.2f} with the transition "
+                                  f"law, {r['optimal_ratio']:.2f} with the optimal inputs")  # fmt: skip
+            elif r["status"] == "ok" and r["realised_by"] == "optimal inputs":
+                optimal.append(f"{data['name']} {which}: max |v|/v_max {r['law_ratio']:.2f} with the transition "
+                               f"law, {r['optimal_ratio']:.2f} with the optimal inputs (used)")  # fmt: skip
         if n <= args.central_max:
             r = run_strategy(problem, "centralized", args.timeout)
             tag = {"solved": "ok" if r["verified"] else "ok*", "infeasible": "inf", "budget_exhausted": "T/O"}
             cells.append(f"{tag[r['status']]} {r['seconds']:6.2f}s {r['states'] or 0:>8}")
+            ratios = f"max |v|/v_max {r['law_ratio'] or 0:.2f} with the transition law, {r['optimal_ratio'] or 0:.2f} "
+            if r["status"] == "solved" and not r["verified"]:
+                unverified.append(f"{data['name']} centralized: {ratios}with the optimal inputs")
+            elif r["verified"] and r["realised_by"] == "optimal inputs":
+                optimal.append(f"{data['name']} centralized: {ratios}with the optimal inputs (used)")
         else:
             cells.append("skipped")
         if n <= args.explicit_n:
@@ -359,6 +375,8 @@ def main() -> None:
               flush=True)  # fmt: skip
     for line in unverified:
         print(f"  ok*: {line}")
+    for line in optimal:
+        print(f"  ok (optimal inputs): {line}")
     fine_star(max(args.timeout, 60.0))
     centralized_throughput(max(args.timeout, 20.0))
     print(

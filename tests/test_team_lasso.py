@@ -19,3 +19,14 @@ def test_lasso_plan_simulates_two_periods_and_is_periodic_after():
     assert np.allclose(first, second)
     for report in plan.agents:
         assert len(report.cells) == n
+
+
+def test_lasso_plan_realised_by_optimal_inputs_is_periodic():
+    plan = synthesize(load_scenario("examples/patrol_infinite.yaml").problem(), realisation="optimal")
+    assert plan.status == "solved" and plan.verified, plan.verification
+    run, sim = plan.run, plan.simulation
+    n, loop = len(run.cells), len(run.cells) - run.loop_start
+    assert sim.method == "optimal" and sim.samples.shape[0] == n + loop + 1
+    # the state returns to the loop entry's exactly, so the loop's inputs repeat forever
+    assert np.allclose(sim.samples[n], sim.samples[run.loop_start], atol=1e-8)
+    assert np.allclose(sim.samples[run.loop_start : n + 1], sim.samples[n : n + loop + 1], atol=1e-8)
