@@ -7,7 +7,9 @@ certified problem (edge_laplacian bound, R = 30) with a 60 s search budget (run 
 For every ``cell_size`` x ``lam`` the scenario ``examples/paper_acc2017.yaml`` is solved (practical mode, dt = 0.2,
 horizon 11, strategy ``auto``) with a per-run time limit; combinations that exceed it are reported as
 ``budget_exhausted`` and skipped. The table gives status, whether the plan is verified (consistency, formulas,
-landing, ``|v_i| <= v_max``), ``max |v_i|/v_max`` per agent, met times, seconds and product states.
+landing, ``|v_i| <= v_max``), which closed-loop realisation was used (``law``: the paper's transition law; ``opt``:
+the optimal inputs, used when the law fails), ``max |v_i|/v_max`` per agent for it, the law's largest ratio, met
+times, seconds and product states.
 """
 
 from __future__ import annotations
@@ -43,6 +45,10 @@ def run(base: dict, cell_size: float, lam: float, timeout: float, strategy: str)
         "seconds": seconds,
         "states": plan.stats.get("product_states"),
         "failures": list(plan.verification),
+        "law": plan.stats.get("realisation", {}).get("transition_law_max_ratio"),
+        "by": {"transition law": "law", "optimal inputs": "opt"}.get(
+            plan.stats.get("realisation", {}).get("used"), "-"
+        ),
     }
 
 
@@ -103,8 +109,8 @@ def main() -> None:
         return
     base = yaml.safe_load(EXAMPLE.read_text(encoding="utf-8"))
     head = (
-        f"{'cell':>5} {'cells':>5} {'lam':>4} {'status':<16} {'verif':<5} {'max|v|/v_max (a1,a2,a3)':<24} "
-        f"{'met (a1,a2,a3) s':<18} {'seconds':>8} {'states':>8}"
+        f"{'cell':>5} {'cells':>5} {'lam':>4} {'status':<16} {'verif':<5} {'by':<4} {'max|v|/v_max (a1,a2,a3)':<24} "
+        f"{'law max':>7} {'met (a1,a2,a3) s':<18} {'seconds':>8} {'states':>8}"
     )
     print(head)
     print("-" * len(head))
@@ -115,8 +121,9 @@ def main() -> None:
             met = ",".join("-" if m is None else m for m in r["met"]) or "-"
             states = "-" if r["states"] is None else str(r["states"])
             print(
-                f"{cs:>5g} {r['cells']:>5} {lam:>4g} {r['status']:<16} {str(r['verified']):<5} {ratios:<24} "
-                f"{met:<18} {r['seconds']:>8.2f} {states:>8}",
+                f"{cs:>5g} {r['cells']:>5} {lam:>4g} {r['status']:<16} {str(r['verified']):<5} {r['by']:<4} "
+                f"{ratios:<24} "
+                f"{'-' if r['law'] is None else format(r['law'], '.3f'):>7} {met:<18} {r['seconds']:>8.2f} {states:>8}",
                 flush=True,
             )
             for f in r["failures"][:2]:

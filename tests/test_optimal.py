@@ -144,3 +144,12 @@ def test_synthesize_passes_the_realisation_and_rejects_unknown_ones():
     assert synthesize(problem, strategy="centralized", realisation="optimal").simulation.method == "optimal"
     with pytest.raises(ValueError, match="realisation must be one of"):
         synthesize(problem, realisation="mpc")
+
+
+def test_a_cell_with_a_hole_is_reached_outside_the_hole():
+    dec = decompose([(0, 3), (0, 1)], [Region([(1.2, 1.6), (0.3, 0.6)], "g")], cell_size=1)
+    ring = next(k for k, piece in dec.pieces.items() if len(piece.interiors))  # box [1, 2] minus the region
+    res = optimal_inputs(CoupledSystem(2, [(0, 1)], v_max=5), dec, [(0, 3), (ring, 3)], [[0.5, 0.5], [2.5, 0.5]],
+                         dt="0.5")  # fmt: skip
+    assert res.ok and int(dec.cell_at(res.samples[-1, 0])) == ring
+    assert "g" not in dec.labels(ring)

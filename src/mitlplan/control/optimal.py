@@ -202,7 +202,7 @@ def _cell_halfspaces(decomposition: Decomposition, cell_id: int, margin: float) 
     from shapely.geometry import Point
 
     c = np.array(cell.centre)
-    half = poly.exterior.distance(Point(*c)) / np.sqrt(2) * (1 - 2 * margin)
+    half = poly.boundary.distance(Point(*c)) / np.sqrt(2) * (1 - 2 * margin)  # holes included
     eye = np.eye(2)
     return np.vstack([eye, -eye]), np.concatenate([c + half, -(c - half)])
 
