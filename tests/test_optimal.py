@@ -94,7 +94,7 @@ def test_optimal_inputs_reject_bad_options():
     system = CoupledSystem(2, [(0, 1)], v_max=4)
     x0 = [[0.5, 0.5], [2.5, 0.5]]
     for kwargs, what in (({"substeps": 0}, "substeps"), ({"sides": 3}, "sides"), ({"margin": 0.6}, "margin"),
-                         ({"samples_per_step": True}, "samples_per_step")):  # fmt: skip
+                         ({"margin": 0}, "margin"), ({"samples_per_step": True}, "samples_per_step")):  # fmt: skip
         with pytest.raises(TransitionError, match=what):
             optimal_inputs(system, dec, [(0, 2), (1, 2)], x0, dt="0.5", **kwargs)
     with pytest.raises(TransitionError, match="outside the starting cells"):
@@ -153,3 +153,28 @@ def test_a_cell_with_a_hole_is_reached_outside_the_hole():
                          dt="0.5")  # fmt: skip
     assert res.ok and int(dec.cell_at(res.samples[-1, 0])) == ring
     assert "g" not in dec.labels(ring)
+
+
+def test_a_thin_sliver_cell_keeps_room_inside_its_margin():
+    # two regions 0.01 apart across the diagonal: the cells between them are slivers far thinner than their boxes
+    regions = [Region([(0, 0), (4, 3.99), (4, 0)], "a"), Region([(0, 0.02), (0, 4), (4, 4)], "b")]
+    dec = decompose([(0, 4), (0, 4)], regions, cell_size=1)
+    system = CoupledSystem(2, [(0, 1)], v_max=5)
+    sliver = next(c for c in post(dec, system, 0, 0, {1: 0}, lam=0.5, dt=1) if not dec.labels(c))
+    assert dec.geometry(sliver).area < 0.02
+    res = optimal_inputs(system, dec, [(0, 0), (sliver, 0)], [dec.centre(0), dec.centre(0) + [0.1, -0.2]], dt=1)
+    assert res.ok and int(res.sample_cells[1, 0]) == sliver
+
+
+def test_a_failed_program_is_reported_not_raised(monkeypatch):
+    import mitlplan.control.optimal as optimal
+
+    problem = hub_problem()
+    run = JointRun(((2, 1, 3), (3, 1, 3)))
+    monkeypatch.setattr(optimal, "MAX_VARIABLES", 1)
+    plan = verify_run(problem, run, realisation="optimal")
+    assert not plan.verified and plan.simulation.method == "exact"
+    assert any(f.startswith("realisation 'optimal': the program would have") for f in plan.verification)
+    assert "more than 1" in plan.stats["realisation"]["optimal_inputs"]
+    auto = verify_run(problem, run)  # the law fails (1.125 v_max), the optimal inputs cannot be tried: the law's result
+    assert not auto.verified and auto.stats["realisation"]["used"] == "transition law"

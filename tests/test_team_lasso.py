@@ -27,6 +27,7 @@ def test_lasso_plan_realised_by_optimal_inputs_is_periodic():
     run, sim = plan.run, plan.simulation
     n, loop = len(run.cells), len(run.cells) - run.loop_start
     assert sim.method == "optimal" and sim.samples.shape[0] == n + loop + 1
-    # the state returns to the loop entry's exactly, so the loop's inputs repeat forever
-    assert np.allclose(sim.samples[n], sim.samples[run.loop_start], atol=1e-8)
-    assert np.allclose(sim.samples[run.loop_start : n + 1], sim.samples[n : n + loop + 1], atol=1e-8)
+    # the second period ends in the state it started from, so its inputs repeat forever
+    assert np.allclose(sim.samples[n + loop], sim.samples[n], atol=1e-8)
+    loop_cells = run.cells[run.loop_start :] + (run.cells[run.loop_start],)
+    assert (sim.sample_cells[n : n + loop + 1] == np.array(loop_cells)).all()

@@ -36,6 +36,7 @@ from ..dynamics.coupled import CoupledSystem
 from .simulate import SimulationResult, _crossed, _read_plan
 
 MAX_VARIABLES = 200_000  # inputs in one linear program (sub-steps x agents x dim)
+MAX_DENSE = 20_000_000  # entries of its dense cell constraints (about 160 MB)
 
 
 def optimal_inputs(system: CoupledSystem, decomposition: Decomposition, joint_cells: Sequence, x0: object, *,
@@ -65,7 +66,8 @@ def optimal_inputs(system: CoupledSystem, decomposition: Decomposition, joint_ce
     sides : int, optional
         Vertices of the polygon inscribed in the input disk (2-D; default 16).
     margin : float, optional
-        Each planned cell is shrunk by this share of its smallest width (default 0.02).
+        Each planned cell is shrunk by this share (``0 < margin < 0.5``) of its smallest width, or of its inscribed
+        disk's diameter for a polygon piece (default 0.02).
     samples_per_step : int, optional
         Dense samples per step in the returned trajectory (rounded up to a multiple of ``substeps``).
 
@@ -102,8 +104,9 @@ def optimal_inputs(system: CoupledSystem, decomposition: Decomposition, joint_ce
                              ("loop_periods", loop_periods, 1)):  # fmt: skip
         if isinstance(value, bool) or not isinstance(value, int) or value < low:
             raise TransitionError(f"{name} must be an integer >= {low}, got {value!r}")
-    if not (isinstance(margin, int | float) and 0 <= margin < 0.5):
-        raise TransitionError(f"margin must be a number in [0, 0.5), got {margin!r}")
+    if isinstance(margin, bool) or not (isinstance(margin, int | float) and 0 < margin < 0.5):
+        # > 0: the program's cells are closed, cells_at's boxes half-open (a landing on an edge may count next door)
+        raise TransitionError(f"margin must be a number in (0, 0.5), got {margin!r}")
     plan = _read_plan(system, decomposition, joint_cells)
     x = np.asarray(x0, dtype=float)
     n, dim = system.n_agents, system.dim
@@ -119,9 +122,11 @@ def optimal_inputs(system: CoupledSystem, decomposition: Decomposition, joint_ce
                               f"{loop_start!r}")  # fmt: skip
     m = substeps
     n_sub = n_steps * m
-    if n_sub * n * dim > MAX_VARIABLES:
-        raise TransitionError(f"the program would have {n_sub * n * dim} inputs, more than {MAX_VARIABLES}; "
-                              "use fewer substeps or a shorter run")  # fmt: skip
+    dense = n_steps * n * 2 * dim * (n_sub * n * dim + 1)  # about the entries of the (dense) cell constraints
+    if n_sub * n * dim > MAX_VARIABLES or dense > MAX_DENSE:
+        raise TransitionError(f"the program would have {n_sub * n * dim} inputs and about {dense} constraint "
+                              f"entries, more than {MAX_VARIABLES} or {MAX_DENSE}; use fewer substeps or a shorter "
+                              "run")  # fmt: skip
     hs = float(h) / m
     A, B = _discretise(system.laplacian, hs)
     inputs = _solve(A, B, x, plan, decomposition, system.v_max, m, sides, margin, loop_start) if n_steps else None
@@ -187,7 +192,6 @@ def _cell_halfspaces(decomposition: Decomposition, cell_id: int, margin: float) 
         eye = np.eye(dim)
         return np.vstack([eye, -eye]), np.concatenate([hi - pad, -(lo + pad)])
     poly = cell.geometry  # a 2-D piece cut by a region boundary
-    width = min(poly.bounds[2] - poly.bounds[0], poly.bounds[3] - poly.bounds[1])
     if poly.convex_hull.area - poly.area <= 1e-9 * poly.area:
         ring = np.asarray(poly.exterior.coords)[:-1]
         if _signed_area(ring) < 0:
@@ -196,8 +200,13 @@ def _cell_halfspaces(decomposition: Decomposition, cell_id: int, margin: float) 
         normal = np.stack([edge[:, 1], -edge[:, 0]], axis=1)  # outward for a counter-clockwise ring
         length = np.linalg.norm(normal, axis=1)
         keep = length > 0
-        normal, ring, length = normal[keep] / length[keep, None], ring[keep], length[keep]
-        return normal, np.einsum("ij,ij->i", normal, ring) - margin * width
+        normal, ring = normal[keep] / length[keep, None], ring[keep]
+        offset = np.einsum("ij,ij->i", normal, ring)
+        # the inscribed disk's radius (Chebyshev centre): the shrink stays below it, so thin slivers stay non-empty
+        cheb = linprog([0, 0, -1], A_ub=np.hstack([normal, np.ones((len(normal), 1))]), b_ub=offset,
+                       bounds=[(None, None), (None, None), (0, None)], method="highs")  # fmt: skip
+        inradius = float(cheb.x[2]) if cheb.status == 0 else 0.0
+        return normal, offset - margin * 2 * inradius
     # not convex: the largest axis-aligned square around the reference point that stays inside
     from shapely.geometry import Point
 

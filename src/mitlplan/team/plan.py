@@ -567,12 +567,8 @@ def verify_run(problem: Problem, run: JointRun, *, method: str = "given", stats:
         # point does not depend on where in the cell it starts), so every input ever applied is simulated.
         cells_seq = run.cells + run.cells[run.loop_start :] + (run.cells[run.loop_start],)
     x0 = np.array([a.start for a in problem.agents], dtype=float)
-    sim = _realise(problem, run, cells_seq, x0, realisation, simulate_method, stats, progress)
-    failures += sim.failures(problem.names)
-    tried = stats["realisation"]
-    if sim.method != "optimal" and "optimal_inputs_max_ratio" in tried:
-        failures.append(f"the optimal inputs (mitlplan.control.optimal) need |v| = "
-                        f"{tried['optimal_inputs_max_ratio']:.4g} v_max")  # fmt: skip
+    sim, extra = _realise(problem, run, cells_seq, x0, realisation, simulate_method, stats, progress)
+    failures += sim.failures(problem.names) + extra
     stats["stage_seconds"]["simulation"] = round(time.perf_counter() - t1, 6)
     reports = []
     ratios = sim.max_input_ratio
@@ -597,32 +593,45 @@ def _check_realisation(realisation: str) -> None:
 
 
 def _realise(problem: Problem, run: JointRun, cells_seq, x0, realisation, simulate_method, stats, progress):
-    """The closed-loop simulation of ``verify_run``: the transition law, the optimal inputs, or both (``auto``)."""
+    """The closed-loop simulation of ``verify_run``: the transition law, the optimal inputs, or both (``auto``).
+
+    Returns ``(simulation, extra failures)``. When the optimal inputs are asked for alone and their program fails,
+    the law's simulation is returned (for the trajectories) with the failure, so the plan is not verified.
+    """
     _check_realisation(realisation)
     record: dict = {}
     stats["realisation"] = record
+
+    def law_simulation():
+        sim = simulate(problem.system, problem.decomposition, cells_seq, x0, lam=problem.lam, dt=problem.dt,
+                       method=simulate_method, R=problem.R, bound=problem.bound, progress=progress)  # fmt: skip
+        record["transition_law_max_ratio"] = round(float(sim.max_input_ratio.max(initial=0.0)), 6)
+        record["used"] = "transition law"
+        return sim
+
     law = None
     if realisation != "optimal":
-        law = simulate(problem.system, problem.decomposition, cells_seq, x0, lam=problem.lam, dt=problem.dt,
-                       method=simulate_method, R=problem.R, bound=problem.bound, progress=progress)  # fmt: skip
-        record["transition_law_max_ratio"] = round(float(law.max_input_ratio.max(initial=0.0)), 6)
-        record["used"] = "transition law"
+        law = law_simulation()
         if realisation == "law" or law.ok:
-            return law
-    one_period = run.cells if run.loop_start is None else run.cells + (run.cells[run.loop_start],)
-    try:  # a lasso: the loop's inputs repeat, simulated over the same two periods as the law
-        best = optimal_inputs(problem.system, problem.decomposition, one_period, x0, dt=problem.dt,
-                              loop_start=run.loop_start, loop_periods=2)  # fmt: skip
+            return law, []
+    # a lasso: the law's two periods, the state at the end equal to the state one period earlier (the second
+    # entry of the loop), so the second period's inputs repeat forever and the prefix leads into it freely
+    loop_start = None if run.loop_start is None else len(run.cells)
+    try:
+        best = optimal_inputs(problem.system, problem.decomposition, cells_seq, x0, dt=problem.dt,
+                              loop_start=loop_start)  # fmt: skip
     except TransitionError as exc:
-        if law is None:
-            raise
         record["optimal_inputs"] = str(exc)
-        return law
+        if law is None:
+            return law_simulation(), [f"realisation 'optimal': {exc}"]
+        return law, []
     record["optimal_inputs_max_ratio"] = round(float(best.max_input_ratio.max(initial=0.0)), 6)
     if law is None or best.ok:
         record["used"] = "optimal inputs"
-        return best
-    return law
+        return best, []
+    why = (f"need |v| = {best.max_input_ratio.max():.4g} v_max" if not best.inputs_ok else
+           "miss a planned cell")  # fmt: skip
+    return law, [f"the optimal inputs (mitlplan.control.optimal) {why} as well"]
 
 
 def _explain_infeasible(problem: Problem, model: TeamModel, reach: list | None = None) -> str:
