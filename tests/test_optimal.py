@@ -71,9 +71,11 @@ def test_optimal_inputs_land_and_agree_with_an_independent_integration(seed, sub
 @given(st.integers(0, 2**32 - 1))
 def test_finer_inputs_never_need_more(seed):
     x0, plan = random_plan(np.random.default_rng(seed), 3)
-    coarse = optimal_inputs(STAR, DEC, plan, x0, dt=DT, substeps=1).max_input_ratio.max()
-    fine = optimal_inputs(STAR, DEC, plan, x0, dt=DT, substeps=2).max_input_ratio.max()
-    assert fine <= coarse + 1e-7  # every one-piece input is a two-piece input
+    coarse = optimal_inputs(STAR, DEC, plan, x0, dt=DT, substeps=1)
+    fine = optimal_inputs(STAR, DEC, plan, x0, dt=DT, substeps=2)
+    assert fine.program_bound <= coarse.program_bound + 1e-7  # every one-piece input is a two-piece input
+    for res in (coarse, fine):  # measured: at most rho, at least rho cos(pi / 16) (the 16-gon inscribed in the disk)
+        assert res.program_bound * np.cos(np.pi / 16) - 1e-7 <= res.max_input_ratio.max() <= res.program_bound + 1e-7
 
 
 def test_lasso_inputs_return_to_the_loop_state_and_repeat():

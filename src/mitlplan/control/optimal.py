@@ -9,7 +9,8 @@ in the inputs:
 
     ``x_{s+1} = A x_s + B v_s``,   ``A = exp(-L h)``,   ``B = int_0^h exp(-L r) dr``,   ``h = dt / substeps``.
 
-The linear program ``min rho`` subject to ``x_i(k dt)`` in (a convex part of) the planned cell ``joint_cells[k][i]``,
+The linear program (sparse: the positions at the ends of the sub-steps are variables, tied by the equalities above)
+``min rho`` subject to ``x_i(k dt)`` in (a convex part of) the planned cell ``joint_cells[k][i]``,
 shrunk by ``margin``, for every ``k >= 1``, and ``v_i`` in the regular polygon with ``sides`` vertices inscribed in
 the disk of radius ``rho v_max`` (a cube of half-width ``rho v_max / sqrt(dim)`` above two dimensions), solved with
 HiGHS (:func:`scipy.optimize.linprog`), gives inputs with ``|v_i| <= rho v_max``. For a lasso the state at the end of
@@ -28,7 +29,7 @@ from collections.abc import Sequence
 import numpy as np
 from scipy.linalg import expm
 from scipy.optimize import linprog
-from scipy.sparse import coo_matrix, csr_matrix, vstack
+from scipy.sparse import coo_matrix
 
 from ..abstraction.decomposition import Decomposition
 from ..abstraction.transitions import TransitionError, read_lam_dt
@@ -36,7 +37,6 @@ from ..dynamics.coupled import CoupledSystem
 from .simulate import SimulationResult, _crossed, _read_plan
 
 MAX_VARIABLES = 200_000  # inputs in one linear program (sub-steps x agents x dim)
-MAX_DENSE = 20_000_000  # entries of its dense cell constraints (about 160 MB)
 
 
 def optimal_inputs(system: CoupledSystem, decomposition: Decomposition, joint_cells: Sequence, x0: object, *,
@@ -122,14 +122,13 @@ def optimal_inputs(system: CoupledSystem, decomposition: Decomposition, joint_ce
                               f"{loop_start!r}")  # fmt: skip
     m = substeps
     n_sub = n_steps * m
-    dense = n_steps * n * 2 * dim * (n_sub * n * dim + 1)  # about the entries of the (dense) cell constraints
-    if n_sub * n * dim > MAX_VARIABLES or dense > MAX_DENSE:
-        raise TransitionError(f"the program would have {n_sub * n * dim} inputs and about {dense} constraint "
-                              f"entries, more than {MAX_VARIABLES} or {MAX_DENSE}; use fewer substeps or a shorter "
-                              "run")  # fmt: skip
+    if n_sub * n * dim > MAX_VARIABLES:
+        raise TransitionError(f"the program would have {n_sub * n * dim} inputs, more than {MAX_VARIABLES}; "
+                              "use fewer substeps or a shorter run")  # fmt: skip
     hs = float(h) / m
     A, B = _discretise(system.laplacian, hs)
-    inputs = _solve(A, B, x, plan, decomposition, system.v_max, m, sides, margin, loop_start) if n_steps else None
+    inputs, bound = _solve(A, B, x, plan, decomposition, system.v_max, m, sides, margin, loop_start) if n_steps else (
+        None, 0.0)  # fmt: skip
     if loop_start is not None and loop_periods > 1:
         plan = np.concatenate([plan] + [plan[loop_start + 1 :]] * (loop_periods - 1))
         inputs = np.concatenate([inputs] + [inputs[loop_start * m :]] * (loop_periods - 1))
@@ -167,7 +166,7 @@ def optimal_inputs(system: CoupledSystem, decomposition: Decomposition, joint_ce
         np.zeros(1, dtype=np.int64), sample_times=tuple(k * h for k in range(n_steps + 1)), samples=samples_arr,
         planned_cells=plan, sample_cells=sample_cells, landed=sample_cells == plan, crossed=tuple(crossed),
         input_ratio=ratio, laws=tuple(() for _ in range(n_steps)), v_max=system.v_max, method="optimal",
-        certificate=None,
+        certificate=None, program_bound=bound,
     )  # fmt: skip
 
 
@@ -221,37 +220,56 @@ def _signed_area(ring: np.ndarray) -> float:
     return 0.5 * float(np.dot(x, np.roll(y, -1)) - np.dot(y, np.roll(x, -1)))
 
 
-def _solve(A, B, x0, plan, decomposition, v_max, m, sides, margin, loop_start) -> np.ndarray:
-    """The linear program of the module docstring; returns the inputs ``(substeps total, N, dim)``."""
+def _solve(A, B, x0, plan, decomposition, v_max, m, sides, margin, loop_start) -> tuple[np.ndarray, float]:
+    """The linear program of the module docstring; returns the inputs ``(substeps total, N, dim)`` and ``rho``.
+
+    Sparse state form: the positions at the ends of the sub-steps are variables too, tied by the equalities
+    ``x_{s+1} = A x_s + B v_s`` (per coordinate), so the matrix grows linearly with the run's length.
+    """
     n_steps, n = plan.shape[0] - 1, plan.shape[1]
     dim = x0.shape[1]
     n_sub = n_steps * m
-    nv = n_sub * n * dim + 1  # inputs v[s, j, a] at (s * n + j) * dim + a, then rho
-    # reach[s] = A^(s-1-r) B for r < s (as an (n, n_sub * n) block): x_s = A^s x0 + reach[s] @ v (per coordinate)
-    powers = [np.eye(n)]
-    for _ in range(n_sub):
-        powers.append(A @ powers[-1])
-    step_blocks = [powers[p] @ B for p in range(n_sub)]
+    n_in = n_sub * n  # input vectors v[s, j], variables (s * n + j) * dim + a
+    x_base = n_in * dim  # positions x[s, i] for s = 0 .. n_sub, variables x_base + (s * n + i) * dim + a
+    rho = x_base + (n_sub + 1) * n * dim
+    nv = rho + 1
 
-    def position_rows(s: int) -> tuple[np.ndarray, np.ndarray]:
-        """``(M, c)``: ``x_s = M v + c``, with ``M`` of shape ``(n, dim, nv)`` and ``c`` ``(n, dim)``."""
-        coef = np.zeros((n, n_sub, n))
-        for r in range(s):
-            coef[:, r, :] = step_blocks[s - 1 - r]
-        full = np.zeros((n, dim, n_sub, n, dim))
-        for a in range(dim):
-            full[:, a, :, :, a] = coef
-        return np.concatenate([full.reshape(n, dim, -1), np.zeros((n, dim, 1))], axis=2), powers[s] @ x0
+    def v_var(s, j, a):
+        return (s * n + j) * dim + a
 
-    rows, rhs = [], []
+    def x_var(s, i, a):
+        return x_base + (s * n + i) * dim + a
+
+    # dynamics: x[s+1, i, a] - sum_j A[i, j] x[s, j, a] - sum_j B[i, j] v[s, j, a] = 0
+    s_, i_, a_, j_ = np.meshgrid(np.arange(n_sub), np.arange(n), np.arange(dim), np.arange(n), indexing="ij")
+    eq_row = ((s_ * n + i_) * dim + a_).ravel()
+    rows = [eq_row[:: n], eq_row, eq_row]
+    cols = [x_var(s_ + 1, i_, a_)[..., 0].ravel(), x_var(s_, j_, a_).ravel(), v_var(s_, j_, a_).ravel()]
+    vals = [np.ones(n_sub * n * dim), -np.broadcast_to(A[i_, j_], s_.shape).ravel(),
+            -np.broadcast_to(B[i_, j_], s_.shape).ravel()]  # fmt: skip
+    n_eq = n_sub * n * dim
+    b_eq = [np.zeros(n_eq)]
+    if loop_start is not None:  # x at the end = x at the loop start
+        i2, a2 = np.meshgrid(np.arange(n), np.arange(dim), indexing="ij")
+        extra = n_eq + (i2 * dim + a2).ravel()
+        rows += [extra, extra]
+        cols += [x_var(n_sub, i2, a2).ravel(), x_var(loop_start * m, i2, a2).ravel()]
+        vals += [np.ones(n * dim), -np.ones(n * dim)]
+        n_eq += n * dim
+        b_eq.append(np.zeros(n * dim))
+    A_eq = coo_matrix((np.concatenate(vals), (np.concatenate(rows), np.concatenate(cols))), shape=(n_eq, nv))
+    # cells: G x[k m, i] <= g
+    ub_rows, ub_cols, ub_vals, b_ub = [], [], [], []
+    count = 0
     for k in range(1, n_steps + 1):
-        M, c = position_rows(k * m)
         for i in range(n):
             G, g = _cell_halfspaces(decomposition, int(plan[k][i]), margin)
-            rows.append(G @ M[i])
-            rhs.append(g - G @ c[i])
-    A_ub = [csr_matrix(np.vstack(rows))]
-    b_ub = [np.concatenate(rhs)]
+            r = count + np.repeat(np.arange(len(g)), dim)
+            ub_rows.append(r)
+            ub_cols.append(np.tile(x_var(k * m, i, np.arange(dim)), len(g)))
+            ub_vals.append(G.ravel())
+            b_ub.append(g)
+            count += len(g)
     # |v| <= rho v_max: an inscribed polygon (2-D), the interval (1-D), an inscribed cube (higher)
     if dim == 2:
         angle = 2 * np.pi * np.arange(sides) / sides
@@ -260,27 +278,29 @@ def _solve(A, B, x0, plan, decomposition, v_max, m, sides, margin, loop_start) -
     else:
         dirs = np.vstack([np.eye(dim), -np.eye(dim)])
         reach = v_max / np.sqrt(dim)
-    n_in = n_sub * n
     p = len(dirs)
-    row = np.repeat(np.arange(n_in * p), dim + 1)
     col = np.empty((n_in, p, dim + 1), dtype=np.int64)
     val = np.empty((n_in, p, dim + 1))
     col[:, :, :dim] = (np.arange(n_in) * dim)[:, None, None] + np.arange(dim)[None, None, :]
-    col[:, :, dim] = nv - 1
+    col[:, :, dim] = rho
     val[:, :, :dim] = dirs[None, :, :]
     val[:, :, dim] = -reach
-    A_ub.append(coo_matrix((val.ravel(), (row, col.ravel())), shape=(n_in * p, nv)).tocsr())
+    ub_rows.append(count + np.repeat(np.arange(n_in * p), dim + 1))
+    ub_cols.append(col.ravel())
+    ub_vals.append(val.ravel())
     b_ub.append(np.zeros(n_in * p))
-    A_eq = b_eq = None
-    if loop_start is not None:  # x at the end = x at the loop start
-        M_end, c_end = position_rows(n_sub)
-        M_loop, c_loop = position_rows(loop_start * m)
-        A_eq = csr_matrix((M_end - M_loop).reshape(n * dim, nv))
-        b_eq = (c_loop - c_end).ravel()
+    count += n_in * p
+    A_ub = coo_matrix((np.concatenate(ub_vals), (np.concatenate(ub_rows), np.concatenate(ub_cols))), shape=(count, nv))
     cost = np.zeros(nv)
-    cost[-1] = 1.0
-    res = linprog(cost, A_ub=vstack(A_ub).tocsr(), b_ub=np.concatenate(b_ub), A_eq=A_eq, b_eq=b_eq,
-                  bounds=[(None, None)] * (nv - 1) + [(0, None)], method="highs")  # fmt: skip
+    cost[rho] = 1.0
+    bounds = [(None, None)] * nv
+    for i in range(n):  # the start is fixed
+        for a in range(dim):
+            bounds[x_var(0, i, a)] = (float(x0[i, a]), float(x0[i, a]))
+    bounds[rho] = (0, None)
+    # the interior-point method: on 100 steps of 5 agents 0.8 s, against 25 s for the simplex
+    res = linprog(cost, A_ub=A_ub.tocsr(), b_ub=np.concatenate(b_ub), A_eq=A_eq.tocsr(), b_eq=np.concatenate(b_eq),
+                  bounds=bounds, method="highs-ipm")  # fmt: skip
     if res.status != 0:
         raise TransitionError(f"the input program failed: {res.message}")
-    return res.x[:-1].reshape(n_sub, n, dim)
+    return res.x[:x_base].reshape(n_sub, n, dim), float(res.x[rho])

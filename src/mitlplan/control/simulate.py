@@ -62,6 +62,8 @@ class SimulationResult:
         ``"exact"`` or ``"ivp"``.
     certificate : ParameterReport or None
         The parameter check, when ``R`` was given.
+    program_bound : float or None
+        For ``method == "optimal"``: the linear program's optimum ``rho`` (every ``|v_i| <= rho v_max``).
 
     Examples
     --------
@@ -91,6 +93,7 @@ class SimulationResult:
     v_max: float
     method: str
     certificate: ParameterReport | None
+    program_bound: float | None = None
 
     @property
     def max_input_ratio(self) -> np.ndarray:
