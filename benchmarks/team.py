@@ -11,7 +11,8 @@ coupling and positions, but every goal three cells up (the team moves as one). E
 ``F[0.4,1.6] goal<i> & G[0,2] !danger``, odd agents ``F[0.6,1.4] goal<i>``. Star agents sit on a circle of radius
 2.5 around the hub, each goal further out, so the coupling pulls every leaf towards the hub.
 
-Decentralized runs found are verified afterwards (step 5, ``verify_run``, not timed): ``ok`` or ``ok*``.
+Decentralized runs found are verified afterwards (step 5, ``verify_run``, not timed): ``ok`` or ``ok*``. A second
+table (alone with ``--flow``) runs best response on the same instances with ``abstraction.transitions: flow``.
 
 Strategies per instance: ``paper`` (steps 1-3, falling back to the centralized product as the library does),
 ``prioritized`` (likewise), ``centralized`` (on-the-fly A*, batched) and ``explicit``: the whole reachable joint product
@@ -111,6 +112,25 @@ def formation_fine(n: int) -> dict:
     return {"name": f"formation{n}_fine", "workspace": [[0, width], [0, width]], "regions": regions,
             "agents": agents, "edges": [["a0", f"a{i}"] for i in range(1, n)], "v_max": 10,
             "abstraction": {"lam": 0.5, "cell_size": cell, "dt": 0.05}, "horizon": 32}  # fmt: skip
+
+
+def flow_family(instances, timeout: float) -> None:
+    """Best response alone on the family with ``transitions: flow`` (the exact flow with neighbours frozen, instead
+    of the paper's ``x + dt f_i``), then step 5 (untimed) with ``realisation="auto"``."""
+    print(f"\n== the family with transitions 'flow': best response alone, timeout {timeout:g} s, then the joint run "
+          "verified (step 5, untimed; law = transition law, opt = optimal inputs)")  # fmt: skip
+    print(f"{'instance':<18} {'cells':>5} {'status':<5} {'seconds':>7} {'states':>8} {'by':<4} {'law max':>7} "
+          f"{'opt max':>7}")  # fmt: skip
+    for n, graph, g in instances:
+        data = family(n, graph, g)
+        data["abstraction"]["transitions"] = "flow"
+        problem = parse_scenario(data).problem()
+        r = run_decentralized(problem, "best_response", timeout)
+        by = {"transition law": "law", "optimal inputs": "opt"}.get(r.get("realised_by"), "-")
+        law = "-" if r.get("law_ratio") is None else f"{r['law_ratio']:.3f}"
+        opt = "-" if r.get("optimal_ratio") is None else f"{r['optimal_ratio']:.3f}"
+        print(f"{data['name']:<18} {problem.decomposition.n_cells:>5} {r['status']:<5} {r['seconds']:>7.2f} "
+              f"{r['states']:>8} {by:<4} {law:>7} {opt:>7}", flush=True)  # fmt: skip
 
 
 def fine_star(timeout: float) -> None:
@@ -309,6 +329,7 @@ def main() -> None:
     ap.add_argument("--quick", action="store_true", help="a few instances only")
     ap.add_argument("--profile", default=None, metavar="NAME", help="profile centralized on e.g. path3_20x20")
     ap.add_argument("--fine-star", action="store_true", help="only the star at degree-aware parameters")
+    ap.add_argument("--flow", action="store_true", help="only the family with transitions 'flow'")
     ap.add_argument("--throughput", action="store_true", help="only the centralized search, batched vs A*")
     args = ap.parse_args()
     print(machine())
@@ -324,13 +345,16 @@ def main() -> None:
     if args.throughput:
         centralized_throughput(max(args.timeout, 20.0))
         return
-    paper_example(args.timeout)
     if args.quick:
         instances = [(n, "path", 20) for n in (2, 4)] + [(10, "path", 50)]
     else:
         instances = [(n, graph, 20) for graph in ("path", "star") for n in (2, 3, 4, 6, 8, 10)]
         instances += [(n, "formation", 20) for n in (4, 10)]
         instances += [(10, "path", g) for g in (10, 30, 50)] + [(10, "star", 50), (10, "formation", 50)]
+    if args.flow:
+        flow_family(instances, args.timeout)
+        return
+    paper_example(args.timeout)
     print(
         "\n== family: seconds from the problem (abstraction is lazy, so it is inside the search), product states; "
         f"timeout {args.timeout:g} s per run.\n   paper / best response / prioritized: the decentralized stage "
@@ -377,6 +401,7 @@ def main() -> None:
         print(f"  ok*: {line}")
     for line in optimal:
         print(f"  ok (optimal inputs): {line}")
+    flow_family(instances, args.timeout)
     fine_star(max(args.timeout, 60.0))
     centralized_throughput(max(args.timeout, 20.0))
     print(

@@ -122,3 +122,14 @@ def test_not_a_mapping_and_missing_file(tmp_path):
     bad.write_text("a: [1, 2", encoding="utf-8")
     with pytest.raises(ScenarioError, match="not valid YAML"):
         load_scenario(bad)
+
+
+def test_transitions_key(base):
+    base["abstraction"]["transitions"] = "flow"
+    assert _problem(base).transitions == "flow"
+    base["abstraction"]["transitions"] = "euler"
+    with pytest.raises(ScenarioError, match=r"abstraction\.transitions: Input should be 'paper' or 'flow'"):
+        parse_scenario(base, source="tiny.yaml")
+    base["abstraction"].update(transitions="flow", mode="certified", R=30)
+    with pytest.raises(ScenarioError, match=r"transitions 'flow' needs mode 'practical'"):
+        parse_scenario(base, source="tiny.yaml")

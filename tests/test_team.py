@@ -398,7 +398,8 @@ def test_cli_demo(tmp_path):
     assert (out / "plan.json").exists() and (out / "trajectories.csv").exists()
 
 
-def test_reachable_cells_computed_at_once_equal_the_union_of_single_posts():
+@pytest.mark.parametrize("transitions", ["paper", "flow"])
+def test_reachable_cells_computed_at_once_equal_the_union_of_single_posts(transitions):
     """``TeamModel.post_union`` (all of an agent's cells in one batched disk query) changes nothing but speed."""
     import dataclasses
 
@@ -412,6 +413,7 @@ def test_reachable_cells_computed_at_once_equal_the_union_of_single_posts():
                       "services": ["g"]}], "agents": [hub, *leaves], "edges": [["hub", l["name"]] for l in leaves],
                       "v_max": 10, "abstraction": {"lam": 0.6, "cell_size": 0.7, "dt": 0.2}, "horizon": 6})  # fmt: skip
     for data in scenarios:
+        data["abstraction"]["transitions"] = transitions
         problem = parse_scenario(data).problem()
         model = problem.team_model()
         assert model.post_union is not None

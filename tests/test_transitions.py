@@ -1,8 +1,10 @@
 """Post_i per the Boskos-Dimarogonas law, landing points, the lazy per-agent abstraction, reachable sets."""
 
+from fractions import Fraction
+
 import numpy as np
 import pytest
-from hypothesis import given
+from hypothesis import given, settings
 from hypothesis import strategies as st
 from shapely.geometry import Point
 
@@ -16,6 +18,7 @@ from mitlplan.abstraction import (
     post,
     reachable_sets,
 )
+from mitlplan.control import simulate
 from mitlplan.dynamics import CoupledSystem
 
 SYS = CoupledSystem(3, [(0, 1), (1, 2)], v_max=10)
@@ -135,3 +138,53 @@ def test_coarse_resolution_over_approximates():
             assert exact.cells[k][i] <= coarse.cells[k][i]
     with pytest.raises(Exception, match="max_centres"):
         reachable_sets(SYS, DEC, start, lam=0.5, dt=0.2, horizon=3, max_centres=10)
+
+
+# ------------------------------------------------------------------------------------- transitions="flow"
+@settings(max_examples=30, deadline=None)
+@given(st.integers(1, 9), st.sampled_from(["0.01", "0.05", "0.2", "1/3"]), st.integers(0, 2**32 - 1))
+def test_flow_ball_is_the_exact_flow_with_the_neighbours_frozen(n_neighbours, dt, seed):
+    """Independent reading: integrate ``x' = -N x + sum_j x_j + v`` with ``solve_ivp``, neighbours held still."""
+    from scipy.integrate import solve_ivp
+
+    from mitlplan.abstraction import transition_coefficients
+
+    rng = np.random.default_rng(seed)
+    x, xs = rng.uniform(-3, 3, 2), rng.uniform(-3, 3, (n_neighbours, 2))
+    u = rng.normal(size=2)
+    u *= 2.5 / np.linalg.norm(u)  # a constant input of norm 2.5
+    h = float(Fraction(dt))
+
+    def rhs(_t, y):
+        return -n_neighbours * y + xs.sum(axis=0) + u
+
+    end = solve_ivp(rhs, (0, h), x, rtol=1e-12, atol=1e-12).y[:, -1]
+    a, b = transition_coefficients(n_neighbours, dt, "flow")
+    assert np.allclose(end, a * x + b * xs.sum(axis=0) + b * u, atol=1e-9)  # centre + b * input: reach b |v|
+    pa, pb = transition_coefficients(n_neighbours, dt, "paper")
+    assert (pa, pb) == (1 - n_neighbours * h, h)
+    assert abs(a - pa) <= (n_neighbours * h) ** 2 / 2 + 1e-12 and abs(b - pb) <= n_neighbours * h * h / 2 + 1e-12
+
+
+def test_flow_transitions_do_not_overshoot_and_the_law_still_lands():
+    # a hub with four leaves one cell above it: the paper's centre x + dt f_i passes their mean for N_i dt > 1
+    dec = decompose([(0, 9), (0, 9)], cell_size=1)
+    system = CoupledSystem(5, [(0, 1), (0, 2), (0, 3), (0, 4)], v_max=10)
+    hub, leaves = dec.cell_at([4.5, 4.5]), [dec.cell_at(p) for p in ([3.5, 5.5], [4.5, 5.5], [5.5, 5.5], [4.5, 6.5])]
+    nb = dict(zip(range(1, 5), leaves, strict=True))
+    paper_centre = ball(dec, system, 0, hub, nb, lam=0.5, dt="0.4")[0]
+    flow_centre, flow_radius, _ = ball(dec, system, 0, hub, nb, lam=0.5, dt="0.4", transitions="flow")
+    mean = np.mean([dec.centre(c) for c in leaves], axis=0)
+    assert paper_centre[1] > mean[1] > flow_centre[1] > 4.5  # N_i dt = 1.6: the paper's centre overshoots
+    assert flow_radius < 0.5 * 10 * 0.4
+    A = AgentAbstraction(dec, system, 0, 0.5, "0.4", transitions="flow")
+    assert A.post(hub, nb) == post(dec, system, 0, hub, nb, lam=0.5, dt="0.4", transitions="flow")
+    target = max(A.post(hub, nb), key=lambda c: dec.centre(c)[1])
+    plan = [(hub, *leaves), (target, *leaves)]
+    x0 = [dec.centre(c) for c in plan[0]]
+    for i in range(1, 5):  # the leaves hold their cells
+        assert plan[0][i] in post(dec, system, i, plan[0][i], {0: hub}, lam=0.5, dt="0.4", transitions="flow")
+    res = simulate(system, dec, plan, x0, lam=0.5, dt="0.4", transitions="flow")
+    assert res.landed_ok  # the law's w is measured from the reference point, so it lands on the flow's landing
+    with pytest.raises(TransitionError, match="transitions must be one of"):
+        AgentAbstraction(dec, system, 0, 0.5, "0.4", transitions="exact")

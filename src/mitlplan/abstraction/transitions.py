@@ -166,10 +166,60 @@ def neighbour_tuple(system: CoupledSystem, decomposition: Decomposition, agent: 
     return tuple(decomposition._check_id(c) for c in cells)
 
 
+TRANSITIONS = ("paper", "flow")  # where the balls of Post_i lie (transition_coefficients)
+
+
+def transition_coefficients(n_neighbours: int, dt: object, transitions: str = "paper") -> tuple[float, float]:
+    """``(a, b)`` with ``Post_i``'s ball centred at ``a x_{l_i,G} + b sum_j x_{l_j,G}``, radius ``lam v_max b``.
+
+    ``transitions="paper"`` is the paper's ``x_{l_i,G} + dt f_i(x_G)``: ``a = 1 - N_i dt``, ``b = dt``. For
+    ``N_i dt > 1`` it overshoots: the centre passes the neighbours' mean. ``"flow"`` (beyond the paper, practical
+    mode) takes the exact flow of ``x_i' = -N_i x_i + sum_j x_j + v_i`` over ``dt`` with the neighbours held at
+    their reference points and ``|v_i| <= lam v_max``: ``a = exp(-N_i dt)``, ``b = (1 - a) / N_i`` (``dt`` when
+    ``N_i = 0``), the input's reach ``lam v_max b``. Both agree to first order in ``dt``.
+
+    Parameters
+    ----------
+    n_neighbours : int
+        ``N_i``.
+    dt : object
+        The time step.
+    transitions : str, optional
+        ``"paper"`` (default) or ``"flow"``.
+
+    Returns
+    -------
+    tuple of float
+        ``(a, b)``.
+
+    Raises
+    ------
+    TransitionError
+        For an unknown ``transitions``.
+
+    Examples
+    --------
+    >>> transition_coefficients(9, "0.2")
+    (-0.8, 0.2)
+    >>> [round(v, 4) for v in transition_coefficients(9, "0.2", "flow")]
+    [0.1653, 0.0927]
+    """
+    if transitions not in TRANSITIONS:
+        raise TransitionError(f"transitions must be one of {', '.join(map(repr, TRANSITIONS))}, got {transitions!r}")
+    h = float(read_lam_dt(0, dt)[1])
+    if transitions == "paper":
+        return 1.0 - n_neighbours * h, h
+    if n_neighbours == 0:
+        return 1.0, h
+    return math.exp(-n_neighbours * h), -math.expm1(-n_neighbours * h) / n_neighbours
+
+
 def ball(decomposition: Decomposition, system: CoupledSystem, agent: Hashable, cell: int,
          neighbour_cells: Mapping[Hashable, int] | object, *, lam: object,
-         dt: object) -> tuple[np.ndarray, float, np.ndarray]:
+         dt: object, transitions: str = "paper") -> tuple[np.ndarray, float, np.ndarray]:
     """``(centre, radius, F)`` of the ball of ``Post_i``: ``x_{l_i,G} + dt F``, ``lam v_max dt``, ``F = f_i(x_G)``.
+
+    With ``transitions="flow"`` the centre and radius of :func:`transition_coefficients` instead.
 
     Parameters
     ----------
@@ -187,6 +237,8 @@ def ball(decomposition: Decomposition, system: CoupledSystem, agent: Hashable, c
         The reachability share.
     dt : object
         The time step.
+    transitions : str, optional
+        ``"paper"`` (default) or ``"flow"`` (:func:`transition_coefficients`).
 
     Returns
     -------
@@ -214,7 +266,10 @@ def ball(decomposition: Decomposition, system: CoupledSystem, agent: Hashable, c
     xg = decomposition.centres
     xi = xg[decomposition._check_id(cell)]
     F = xg[list(nb)].sum(axis=0) - len(nb) * xi
-    return xi + float(h) * F, lam_f * system.v_max * float(h), F
+    if transitions == "paper":
+        return xi + float(h) * F, lam_f * system.v_max * float(h), F
+    a, b = transition_coefficients(len(nb), h, transitions)
+    return a * xi + b * xg[list(nb)].sum(axis=0), lam_f * system.v_max * b, F
 
 
 def _check_dims(system: CoupledSystem, decomposition: Decomposition) -> None:
@@ -225,7 +280,8 @@ def _check_dims(system: CoupledSystem, decomposition: Decomposition) -> None:
 
 
 def post(decomposition: Decomposition, system: CoupledSystem, agent: Hashable, cell: int,
-         neighbour_cells: Mapping[Hashable, int] | object, *, lam: object, dt: object) -> frozenset[int]:
+         neighbour_cells: Mapping[Hashable, int] | object, *, lam: object, dt: object,
+         transitions: str = "paper") -> frozenset[int]:
     """``Post_i(l_i, l_j)``: the cells agent ``agent`` can be driven to in exactly ``dt`` from ``cell``.
 
     ``neighbour_cells`` maps every neighbour ``j`` of the agent to its current cell.
@@ -246,6 +302,8 @@ def post(decomposition: Decomposition, system: CoupledSystem, agent: Hashable, c
         The reachability share.
     dt : object
         The time step.
+    transitions : str, optional
+        ``"paper"`` (default) or ``"flow"`` (:func:`transition_coefficients`).
 
     Returns
     -------
@@ -265,7 +323,7 @@ def post(decomposition: Decomposition, system: CoupledSystem, agent: Hashable, c
     >>> sorted(post(dec, CoupledSystem(2, [(0, 1)], v_max=10), 0, 0, {1: 3}, lam=0.5, dt="0.1"))
     [0, 1]
     """
-    c, r, _ = ball(decomposition, system, agent, cell, neighbour_cells, lam=lam, dt=dt)
+    c, r, _ = ball(decomposition, system, agent, cell, neighbour_cells, lam=lam, dt=dt, transitions=transitions)
     return decomposition.cells_in_ball(c, r)
 
 
@@ -403,11 +461,14 @@ class CellTransition:
     F : tuple of float
         The coupling at the cell centres.
     ball_centre : tuple of float
-        ``x_{l_i,G} + dt F``.
+        ``x_{l_i,G} + dt F`` (``transitions="flow"``: the centre of :func:`transition_coefficients`).
     radius : float
-        ``lam v_max dt``.
+        ``lam v_max dt`` (``transitions="flow"``: ``lam v_max b``).
     landing : tuple of float
         The landing point inside ``target`` and the ball.
+    reference : tuple of float or None
+        ``transitions="flow"`` only: the source cell's reference point ``x_{l_i,G}``, from which the transition law's
+        ``w`` is measured (the law's own ball is centred at ``x_{l_i,G} + dt F``).
 
     Examples
     --------
@@ -429,10 +490,14 @@ class CellTransition:
     ball_centre: tuple[float, ...]
     radius: float
     landing: tuple[float, ...]
+    reference: tuple[float, ...] | None = None
 
     @property
     def w(self) -> np.ndarray:
         """The extra velocity ``w = (landing - ball_centre) / dt``, ``|w| < lam v_max``.
+
+        With a ``reference`` (``transitions="flow"``): ``w = (landing - reference) / dt - F``, so that the
+        transition law still lands on ``landing``; ``|w|`` is then not bounded by ``lam v_max``.
 
         Returns
         -------
@@ -449,6 +514,8 @@ class CellTransition:
         >>> np.round(t.w, 6).tolist()
         [3.5, 0.0]
         """
+        if self.reference is not None:
+            return (np.array(self.landing) - np.array(self.reference)) / float(self.duration) - np.array(self.F)
         return (np.array(self.landing) - np.array(self.ball_centre)) / float(self.duration)
 
 
@@ -473,6 +540,9 @@ class AgentAbstraction:
         The agent's services ``Sigma_i`` (default: all).
     cache_size : int, optional
         Size of the ``post`` and ``transition`` caches.
+    transitions : str, optional
+        Where the balls of ``Post_i`` lie: ``"paper"`` (default, Def. indiv_WTS) or ``"flow"`` (practical mode,
+        :func:`transition_coefficients`).
 
     Raises
     ------
@@ -498,6 +568,7 @@ class AgentAbstraction:
     dt: Fraction
     services: frozenset[str] | None = None
     cache_size: int = 1 << 18
+    transitions: str = "paper"
     _post: object = field(init=False, repr=False)
     _trans: object = field(init=False, repr=False)
 
@@ -513,30 +584,32 @@ class AgentAbstraction:
         dec, xg = self.decomposition, self.decomposition.centres
         n_i = len(self.system.neighbors(i))
         hf = float(h)
-        r = lam_f * self.system.v_max * hf
+        a, b = transition_coefficients(n_i, h, self.transitions)  # paper: a = 1 - N_i dt, b = dt
+        paper = self.transitions == "paper"
+        r = lam_f * self.system.v_max * b
 
         if dec.dim == 2 and r > 0:
             xs, ys = xg[:, 0], xg[:, 1]
             disk = dec._cells_in_disk
-            a = 1.0 - n_i * hf
 
             def _post(cell: int, nb: tuple[int, ...]) -> frozenset[int]:
                 sx = sy = 0.0
                 for j in nb:
                     sx += xs[j]
                     sy += ys[j]
-                return disk(a * float(xs[cell]) + hf * float(sx), a * float(ys[cell]) + hf * float(sy), r)
+                return disk(a * float(xs[cell]) + b * float(sx), a * float(ys[cell]) + b * float(sy), r)
         else:
 
             def _post(cell: int, nb: tuple[int, ...]) -> frozenset[int]:
                 xi = xg[cell]
-                c = xi + hf * (xg[list(nb)].sum(axis=0) - n_i * xi)
+                c = xi + hf * (xg[list(nb)].sum(axis=0) - n_i * xi) if paper else a * xi + b * xg[list(nb)].sum(
+                    axis=0)  # fmt: skip
                 return dec.cells_in_ball(c, r)
 
         def _trans(cell: int, nb: tuple[int, ...], target: int) -> CellTransition:
             xi = xg[cell]
             F = xg[list(nb)].sum(axis=0) - n_i * xi
-            c = xi + hf * F
+            c = xi + hf * F if paper else a * xi + b * xg[list(nb)].sum(axis=0)
             if target not in _cached_post(cell, nb):
                 raise TransitionError(
                     f"agent {self.system.names[i]!r}: cell {target} is not in Post({cell}, neighbours in "
@@ -544,7 +617,8 @@ class AgentAbstraction:
                 )
             p = landing_point(dec, target, c, r)
             return CellTransition(i, cell, target, tuple(zip(self.system.neighbors(i), nb, strict=True)), h,
-                                  tuple(map(float, F)), tuple(map(float, c)), r, tuple(map(float, p)))
+                                  tuple(map(float, F)), tuple(map(float, c)), r, tuple(map(float, p)),
+                                  None if paper else tuple(map(float, xi)))  # fmt: skip
 
         _cached_post = lru_cache(maxsize=self.cache_size)(_post)
         object.__setattr__(self, "_post", _cached_post)
@@ -571,7 +645,7 @@ class AgentAbstraction:
 
     @property
     def radius(self) -> float:
-        """The radius ``lam v_max dt`` of the balls of ``Post_i``.
+        """The radius ``lam v_max dt`` of the balls of ``Post_i`` (``lam v_max b`` with ``transitions="flow"``).
 
         Returns
         -------
@@ -586,7 +660,8 @@ class AgentAbstraction:
         >>> AgentAbstraction(dec, CoupledSystem(2, [(0, 1)], v_max=10), 0, lam=0.5, dt="0.1").radius
         0.5
         """
-        return self.lam * self.system.v_max * float(self.dt)
+        b = transition_coefficients(len(self.system.neighbors(self.agent)), self.dt, self.transitions)[1]
+        return self.lam * self.system.v_max * b
 
     def _nb(self, neighbour_cells: object) -> tuple[int, ...]:
         return neighbour_tuple(self.system, self.decomposition, self.agent, neighbour_cells)

@@ -270,7 +270,7 @@ def _crossed(decomposition: Decomposition, path: np.ndarray) -> tuple[int, ...]:
 def simulate(system: CoupledSystem, decomposition: Decomposition, joint_cells: Sequence, x0: object, *, lam: object,
              dt: object, samples_per_step: int = 20, method: str = "exact", saturate: bool = False,
              R: float | None = None, bound: str = "theorem1", rtol: float = 1e-10,
-             atol: float = 1e-12, progress=None) -> SimulationResult:
+             atol: float = 1e-12, progress=None, transitions: str = "paper") -> SimulationResult:
     """Simulate the plan ``joint_cells`` (``H+1`` tuples of cells, ``joint_cells[0]`` the start) from ``x0``.
 
     ``R`` (optional) attaches :func:`check_parameters` for ``(R, lam, max cell diameter, dt)`` as ``.certificate``.
@@ -304,6 +304,8 @@ def simulate(system: CoupledSystem, decomposition: Decomposition, joint_cells: S
         Tolerances of ``solve_ivp``.
     progress : callable, optional
         Called as ``progress({"step": k, "steps": n})`` before each step (for progress bars).
+    transitions : str, optional
+        The abstraction's transitions, ``"paper"`` (default) or ``"flow"`` (``Post_i`` and the landing points).
 
     Returns
     -------
@@ -338,7 +340,8 @@ def simulate(system: CoupledSystem, decomposition: Decomposition, joint_cells: S
     x = np.asarray(x0, dtype=float)
     if x.shape != (system.n_agents, system.dim):
         raise TransitionError(f"x0 must have shape ({system.n_agents}, {system.dim}), got {x.shape}")
-    abstractions = [AgentAbstraction(decomposition, system, i, lam_f, h) for i in range(system.n_agents)]
+    abstractions = [AgentAbstraction(decomposition, system, i, lam_f, h, transitions=transitions)
+                    for i in range(system.n_agents)]  # fmt: skip
     n_steps = plan.shape[0] - 1
     hf = float(h)
     m = samples_per_step

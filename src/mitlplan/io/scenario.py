@@ -97,6 +97,7 @@ class AbstractionSpec(_Strict):
     mode: Literal["certified", "practical"] = "practical"
     R: Number | None = None
     bound: Literal["theorem1", "edge_laplacian"] = "theorem1"
+    transitions: Literal["paper", "flow"] = "paper"
 
     @field_validator("dt")
     @classmethod
@@ -113,6 +114,8 @@ class AbstractionSpec(_Strict):
     def _grid(self):
         if self.cell_size is None and self.dmax is None:
             raise ValueError("give 'cell_size' (grid box side) or 'dmax' (largest cell diameter)")
+        if self.transitions == "flow" and self.mode == "certified":
+            raise ValueError("transitions 'flow' needs mode 'practical' (the certificates hold for 'paper' only)")
         return self
 
 
@@ -295,7 +298,7 @@ class Scenario:
                 tasks.append(AgentTask(a.name, tuple(float(v) for v in a.start), frozenset(a.services), phi))
             where = "scenario"
             return Problem(system, dec, tuple(tasks), lam=ab.lam, dt=Fraction(ab.dt), horizon=spec.horizon,
-                           mode=ab.mode, R=ab.R, bound=ab.bound)  # fmt: skip
+                           mode=ab.mode, R=ab.R, bound=ab.bound, transitions=ab.transitions)  # fmt: skip
         except ScenarioError as exc:
             raise ScenarioError(f"{self.source}: {exc}") from None
         except (MitlplanError, ValueError) as exc:

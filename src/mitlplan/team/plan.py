@@ -22,7 +22,7 @@ from functools import lru_cache
 import numpy as np
 
 from ..abstraction.decomposition import Decomposition
-from ..abstraction.transitions import AgentAbstraction, TransitionError
+from ..abstraction.transitions import TRANSITIONS, AgentAbstraction, TransitionError, transition_coefficients
 from ..control.optimal import optimal_inputs
 from ..control.simulate import simulate
 from ..dynamics.bounds import ParameterReport, check_parameters
@@ -120,6 +120,9 @@ class Problem:
         The disagreement bound for the parameter check.
     bound : str, optional
         The boundedness bound for the check (default ``"theorem1"``).
+    transitions : str, optional
+        Where the balls of ``Post_i`` lie: ``"paper"`` (default) or ``"flow"`` (practical mode only; see
+        :func:`mitlplan.abstraction.transition_coefficients`).
 
     Raises
     ------
@@ -148,6 +151,7 @@ class Problem:
     mode: str = "practical"
     R: float | None = None
     bound: str = "theorem1"
+    transitions: str = "paper"
 
     def __post_init__(self) -> None:
         object.__setattr__(self, "agents", tuple(self.agents))
@@ -156,6 +160,11 @@ class Problem:
             raise ScenarioError(f"dt must be > 0, got {format_fraction(self.dt)}")
         if self.mode not in MODES:
             raise ScenarioError(f"mode must be one of {', '.join(MODES)}, got {self.mode!r}")
+        if self.transitions not in TRANSITIONS:
+            raise ScenarioError(f"transitions must be one of {', '.join(TRANSITIONS)}, got {self.transitions!r}")
+        if self.transitions == "flow" and self.mode == "certified":
+            raise ScenarioError("transitions 'flow' is for practical mode: the certificates (Theorem 1, (C1)-(C3)) "
+                                "hold for the paper's transitions only")  # fmt: skip
         if len(self.agents) != self.system.n_agents:
             raise ScenarioError(f"{len(self.agents)} agents given but the graph has {self.system.n_agents}")
         if self.horizon is not None and (isinstance(self.horizon, bool) or not isinstance(self.horizon, int)
@@ -334,7 +343,8 @@ class Problem:
         [[0, 1], [2, 3]]
         """
         return tuple(
-            AgentAbstraction(self.decomposition, self.system, i, self.lam, self.dt, services=a.services)
+            AgentAbstraction(self.decomposition, self.system, i, self.lam, self.dt, services=a.services,
+                             transitions=self.transitions)  # fmt: skip
             for i, a in enumerate(self.agents)
         )
 
@@ -361,9 +371,11 @@ class Problem:
         abstractions = self.abstractions()
         dec = self.decomposition
         xg = dec.centres
-        hf = float(self.dt)
-        radius = self.lam * self.system.v_max * hf
         neighbors = tuple(self.system.neighbors(i) for i in range(self.system.n_agents))
+
+        @lru_cache(maxsize=64)
+        def coefficients(n_i: int) -> tuple[float, float]:  # Post's ball: a x_cell + b sum_j x_j, radius lam v_max b
+            return transition_coefficients(n_i, self.dt, self.transitions)
 
         @lru_cache(maxsize=1 << 16)
         def box(cells: frozenset) -> tuple[np.ndarray, np.ndarray]:
@@ -372,19 +384,20 @@ class Problem:
 
         @lru_cache(maxsize=1 << 16)
         def neighbour_sum(specs: tuple) -> tuple[np.ndarray, float]:
-            # Post's ball centre is (1 - N_i dt) x_cell + dt sum_j x_j; each x_j ranges over a set of centres:
-            # bound the Minkowski sum by boxes; the ball grows by half the boxes' diagonal (a superset)
+            # Post's ball centre is a x_cell + b sum_j x_j (paper: a = 1 - N_i dt, b = dt); each x_j ranges over a
+            # set of centres: bound the Minkowski sum by boxes; the ball grows by half the boxes' diagonal (a superset)
+            _a, b = coefficients(len(specs))
             lo = np.zeros(dec.dim)
             hi = np.zeros(dec.dim)
             for s in specs:
                 s_lo, s_hi = box(s) if isinstance(s, frozenset) else (xg[s], xg[s])
-                lo, hi = lo + hf * s_lo, hi + hf * s_hi
-            return (lo + hi) / 2, radius + float(np.linalg.norm(hi - lo)) / 2 + 1e-12
+                lo, hi = lo + b * s_lo, hi + b * s_hi
+            return (lo + hi) / 2, self.lam * self.system.v_max * b + float(np.linalg.norm(hi - lo)) / 2 + 1e-12
 
         @lru_cache(maxsize=1 << 18)
         def over_post(i: int, cell: int, specs: tuple) -> frozenset:
             offset, grown = neighbour_sum(specs)
-            return dec.cells_in_ball((1 - len(specs) * hf) * xg[cell] + offset, grown)
+            return dec.cells_in_ball(coefficients(len(specs))[0] * xg[cell] + offset, grown)
 
         def post(i: int, cell: int, specs: tuple) -> frozenset:
             if any(isinstance(s, frozenset) for s in specs):
@@ -400,7 +413,7 @@ class Problem:
             if len(cells) < 8 or dec.dim != 2 or not any(isinstance(s, frozenset) and len(s) > 1 for s in specs):
                 return None
             offset, grown = neighbour_sum(specs)
-            return (1 - len(specs) * hf) * xg[list(cells)] + offset, grown
+            return coefficients(len(specs))[0] * xg[list(cells)] + offset, grown
 
         def post_union(i: int, cells: frozenset, specs: tuple) -> frozenset:
             found = balls(cells, specs)
@@ -604,7 +617,8 @@ def _realise(problem: Problem, run: JointRun, cells_seq, x0, realisation, simula
 
     def law_simulation():
         sim = simulate(problem.system, problem.decomposition, cells_seq, x0, lam=problem.lam, dt=problem.dt,
-                       method=simulate_method, R=problem.R, bound=problem.bound, progress=progress)  # fmt: skip
+                       method=simulate_method, R=problem.R, bound=problem.bound, progress=progress,
+                       transitions=problem.transitions)  # fmt: skip
         record["transition_law_max_ratio"] = round(float(sim.max_input_ratio.max(initial=0.0)), 6)
         record["used"] = "transition law"
         return sim
