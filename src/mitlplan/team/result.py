@@ -204,6 +204,7 @@ class TeamPlan:
             "v_max": _number(p.system.v_max),
             "lam": _number(p.lam),
             "mode": p.mode,
+            "transitions": p.transitions,
             "horizon": p.horizon,
             "edges": [[names[a], names[b]] for a, b in p.system.edges],
             "agents": [],
