@@ -48,3 +48,6 @@ def test_tutorial_python_blocks_run(capsys):
         exec(compile(block, "docs/tutorial.md", "exec"), {})
     out = capsys.readouterr().out
     assert "solved True" in out
+    # section 8: the law fails the hub with the paper's transitions (optimal inputs used), not with the flow's
+    assert "paper solved True {'transition_law_max_ratio': 1.626106, 'used': 'optimal inputs'" in out
+    assert "flow solved True {'transition_law_max_ratio': 0.933285, 'used': 'transition law'}" in out
