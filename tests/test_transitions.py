@@ -188,3 +188,18 @@ def test_flow_transitions_do_not_overshoot_and_the_law_still_lands():
     assert res.landed_ok  # the law's w is measured from the reference point, so it lands on the flow's landing
     with pytest.raises(TransitionError, match="transitions must be one of"):
         AgentAbstraction(dec, system, 0, 0.5, "0.4", transitions="exact")
+
+
+def test_flow_transitions_carry_no_certificate():
+    from mitlplan.team import Problem
+
+    dec = decompose([(0, 1), (0, 1)], dmax=0.2)
+    system = CoupledSystem(2, [(0, 1)], v_max=10)
+    kwargs = dict(starts=[(0.1, 0.1), (0.9, 0.9)], services=[set(), set()], formulas=["true", "true"], lam=0.3,
+                  dt="0.01", horizon=1, R=30, bound="edge_laplacian")  # fmt: skip
+    assert Problem.build(system, dec, **kwargs).parameter_report() is not None
+    assert Problem.build(system, dec, transitions="flow", **kwargs).parameter_report() is None
+    start = (dec.cell_at([0.1, 0.1]), dec.cell_at([0.9, 0.9]))
+    with pytest.raises(TransitionError, match="needs transitions='paper'"):
+        simulate(system, dec, [start, start], [[0.1, 0.1], [0.9, 0.9]], lam=0.3, dt="0.01", R=30,
+                 transitions="flow")  # fmt: skip

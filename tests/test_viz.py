@@ -2,6 +2,7 @@
 
 from __future__ import annotations
 
+import copy
 import io
 import re
 import shutil
@@ -361,3 +362,13 @@ def test_progress_is_quiet_off_a_terminal(monkeypatch):
         assert list(progress.progress(range(3), desc="x")) == [0, 1, 2]
     finally:
         progress.configure(quiet=None)
+
+
+def test_report_of_a_plan_with_flow_transitions(tmp_path):
+    data = copy.deepcopy(TINY)
+    data["abstraction"]["transitions"] = "flow"
+    plan = synthesize(parse_scenario(data).problem())
+    assert plan.status == "solved" and plan.to_json()["transitions"] == "flow"
+    report.write_figures(plan, tmp_path, animation=False)
+    page = (tmp_path / "report.html").read_text()
+    assert "flow (neighbours frozen)" in page and "certify the paper's transitions only" in page

@@ -6,6 +6,10 @@ This over-approximates what the team can do jointly (the consistency of the agen
 business, Def. product_TS). Since ``Post_i`` only depends on the ball centre
 ``(1 - N_i dt) x_{l_i,G} + dt sum_j x_{l_j,G}``, the configurations are never enumerated: the set of centres is a
 Minkowski sum of point sets, deduplicated after each term.
+
+These functions use the paper's transitions only. With ``transitions="flow"`` the reachable cells come from
+:meth:`mitlplan.team.plan.Problem.team_model` (``mitlplan.team.synthesis.reachable_cells``), which the synthesis and
+the figures use.
 """
 
 from __future__ import annotations

@@ -494,7 +494,7 @@ class CellTransition:
 
     @property
     def w(self) -> np.ndarray:
-        """The extra velocity ``w = (landing - ball_centre) / dt``, ``|w| < lam v_max``.
+        """The extra velocity ``w = (landing - ball_centre) / dt``, ``|w| < lam v_max`` (paper transitions).
 
         With a ``reference`` (``transitions="flow"``): ``w = (landing - reference) / dt - F``, so that the
         transition law still lands on ``landing``; ``|w|`` is then not bounded by ``lam v_max``.

@@ -9,7 +9,9 @@ Boskos--Dimarogonas law (PAPER-NOTES, "The transition feedback law"; the compari
 The closed loop ``x_i' = f_i(x) + v_i = F + (x_{l_i,G} - x_i0)/dt + w_i`` has constant velocity, so the agent moves on
 a straight segment and lands at ``x_{l_i,G} + dt (F + w_i)`` at ``t = dt`` whatever its start in the cell and wherever
 its neighbours are. ``w_i`` is chosen so that this is the transition's landing point (strictly inside the target cell).
-``|v_i(t)| <= v_max`` is guaranteed when the parameters pass :func:`mitlplan.dynamics.check_parameters`.
+``|v_i(t)| <= v_max`` is guaranteed when the parameters pass :func:`mitlplan.dynamics.check_parameters` (for the
+paper's transitions; with ``transitions="flow"`` the law still lands on the landing point, but ``|w_i|`` is not
+bounded by ``lam v_max``, and the input is only measured by the simulation).
 """
 
 from __future__ import annotations

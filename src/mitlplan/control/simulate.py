@@ -305,7 +305,8 @@ def simulate(system: CoupledSystem, decomposition: Decomposition, joint_cells: S
     progress : callable, optional
         Called as ``progress({"step": k, "steps": n})`` before each step (for progress bars).
     transitions : str, optional
-        The abstraction's transitions, ``"paper"`` (default) or ``"flow"`` (``Post_i`` and the landing points).
+        The abstraction's transitions, ``"paper"`` (default) or ``"flow"`` (``Post_i`` and the landing points; no
+        certificate, so ``R`` must not be given).
 
     Returns
     -------
@@ -336,6 +337,9 @@ def simulate(system: CoupledSystem, decomposition: Decomposition, joint_cells: S
         raise TransitionError("saturate=True needs method='ivp' (the exact step never saturates)")
     if isinstance(samples_per_step, bool) or not isinstance(samples_per_step, int) or samples_per_step < 1:
         raise TransitionError(f"samples_per_step must be an integer >= 1, got {samples_per_step!r}")
+    if R is not None and transitions != "paper":
+        raise TransitionError("R (a certificate) needs transitions='paper': the conditions certify the paper's "
+                              "transitions only")  # fmt: skip
     plan = _read_plan(system, decomposition, joint_cells)
     x = np.asarray(x0, dtype=float)
     if x.shape != (system.n_agents, system.dim):

@@ -298,6 +298,8 @@ class Problem:
     def parameter_report(self) -> ParameterReport | None:
         """The parameter check for ``(R, lam, max cell diameter, dt)``, or None when ``R`` is not given.
 
+        Also None with ``transitions="flow"``: the conditions certify the paper's transitions only.
+
         Returns
         -------
         ParameterReport or None
@@ -317,7 +319,7 @@ class Problem:
         >>> [c.name for c in replace(problem, R=30, bound="edge_laplacian").parameter_report().violated]
         ['cell diameter (dmax)', 'time step']
         """
-        if self.R is None:
+        if self.R is None or self.transitions != "paper":
             return None
         return check_parameters(self.system, R=self.R, lam=self.lam, dmax=self.decomposition.max_diameter,
                                 dt=self.dt, bound=self.bound)  # fmt: skip
@@ -617,8 +619,8 @@ def _realise(problem: Problem, run: JointRun, cells_seq, x0, realisation, simula
 
     def law_simulation():
         sim = simulate(problem.system, problem.decomposition, cells_seq, x0, lam=problem.lam, dt=problem.dt,
-                       method=simulate_method, R=problem.R, bound=problem.bound, progress=progress,
-                       transitions=problem.transitions)  # fmt: skip
+                       method=simulate_method, R=problem.R if problem.transitions == "paper" else None,
+                       bound=problem.bound, progress=progress, transitions=problem.transitions)  # fmt: skip
         record["transition_law_max_ratio"] = round(float(sim.max_input_ratio.max(initial=0.0)), 6)
         record["used"] = "transition law"
         return sim

@@ -250,13 +250,17 @@ def _parameters_section(plan) -> str:
         ("horizon", "infinite (lasso)" if p.horizon is None else f"{p.horizon} steps = "
                                                                   f"{format_fraction(p.horizon * p.dt)} s"),
         ("mode", p.mode),
+        ("transitions", "the paper's (x + dt f_i)" if p.transitions == "paper" else "flow (neighbours frozen)"),
         ("R (disagreement bound)", "-" if p.R is None else f"{p.R:g}"),
         ("boundedness bound", p.bound),
     ]:
         out.append(f"<tr><th>{_e(k)}</th><td>{_e(v)}</td></tr>")
     out.append("</table>")
     report = p.parameter_report()
-    if report is None:
+    if report is None and p.transitions != "paper":
+        out.append('<p><span class="badge warn">not checked</span>The abstraction\'s sufficient conditions certify '
+                   "the paper's transitions only; the plan is verified by simulation only.</p>")  # fmt: skip
+    elif report is None:
         out.append('<p><span class="badge warn">not checked</span>No R given, so the abstraction\'s sufficient '
                    "conditions were not checked; the plan is verified by simulation only.</p>")  # fmt: skip
     else:
