@@ -114,16 +114,19 @@ def formation_fine(n: int) -> dict:
             "abstraction": {"lam": 0.5, "cell_size": cell, "dt": 0.05}, "horizon": 32}  # fmt: skip
 
 
-def flow_family(instances, timeout: float) -> None:
+def flow_family(instances, timeout: float, lam: float | None = None) -> None:
     """Best response alone on the family with ``transitions: flow`` (the exact flow with neighbours frozen, instead
     of the paper's ``x + dt f_i``), then step 5 (untimed) with ``realisation="auto"``."""
-    print(f"\n== the family with transitions 'flow': best response alone, timeout {timeout:g} s, then the joint run "
-          "verified (step 5, untimed; law = transition law, opt = optimal inputs)")  # fmt: skip
+    print(f"\n== the family with transitions 'flow'{'' if lam is None else f', lam {lam:g}'}: best response alone, "
+          f"timeout {timeout:g} s, then the joint run verified (step 5, untimed; law = transition law, opt = optimal "
+          "inputs)")  # fmt: skip
     print(f"{'instance':<18} {'cells':>5} {'status':<5} {'seconds':>7} {'states':>8} {'by':<4} {'law max':>7} "
           f"{'opt max':>7}")  # fmt: skip
     for n, graph, g in instances:
         data = family(n, graph, g)
         data["abstraction"]["transitions"] = "flow"
+        if lam is not None:
+            data["abstraction"]["lam"] = lam
         problem = parse_scenario(data).problem()
         r = run_decentralized(problem, "best_response", timeout)
         by = {"transition law": "law", "optimal inputs": "opt"}.get(r.get("realised_by"), "-")
@@ -330,6 +333,7 @@ def main() -> None:
     ap.add_argument("--profile", default=None, metavar="NAME", help="profile centralized on e.g. path3_20x20")
     ap.add_argument("--fine-star", action="store_true", help="only the star at degree-aware parameters")
     ap.add_argument("--flow", action="store_true", help="only the family with transitions 'flow'")
+    ap.add_argument("--lam", type=float, default=None, help="with --flow: this lam instead of the family's 0.6")
     ap.add_argument("--throughput", action="store_true", help="only the centralized search, batched vs A*")
     args = ap.parse_args()
     print(machine())
@@ -352,7 +356,7 @@ def main() -> None:
         instances += [(n, "formation", 20) for n in (4, 10)]
         instances += [(10, "path", g) for g in (10, 30, 50)] + [(10, "star", 50), (10, "formation", 50)]
     if args.flow:
-        flow_family(instances, args.timeout)
+        flow_family(instances, args.timeout, args.lam)
         return
     paper_example(args.timeout)
     print(
