@@ -30,7 +30,7 @@ def test_valid_scenario_builds_a_problem(base):
     assert problem.horizon == 6
 
 
-@pytest.mark.parametrize("name", ["two_agents", "patrol_infinite", "paper_acc2017"])
+@pytest.mark.parametrize("name", ["two_agents", "patrol_infinite", "paper_acc2017", "hub_six_leaves"])
 def test_examples_load(name):
     scenario = load_scenario(EXAMPLES / f"{name}.yaml")
     assert scenario.problem().agents

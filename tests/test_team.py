@@ -427,3 +427,14 @@ def test_reachable_cells_computed_at_once_equal_the_union_of_single_posts(transi
                 cells = sorted(batched[i][k])
                 specs = tuple(batched[j][k] for j in model.neighbors[i])
                 assert model.post_each(i, cells, specs) == [model.post(i, c, specs) for c in cells]
+
+
+def test_hub_example_is_verified_by_the_law_with_flow_transitions_only():
+    """examples/hub_six_leaves.yaml: N_i dt = 1.2 for the hub; the paper's transitions need the optimal inputs."""
+    data = yaml.safe_load((ROOT / "examples" / "hub_six_leaves.yaml").read_text(encoding="utf-8"))
+    flow = synthesize(parse_scenario(data).problem())
+    assert flow.verified and flow.stats["realisation"]["used"] == "transition law"
+    data["abstraction"]["transitions"] = "paper"
+    paper = synthesize(parse_scenario(data).problem(), realisation="law")
+    assert paper.status == "solved" and not paper.verified
+    assert paper.stats["realisation"]["transition_law_max_ratio"] > 1.5
