@@ -133,29 +133,26 @@ def _cost_to_go(model, i, automaton, *, horizon, reach, budget, tables: bool = T
     return h
 
 
-def _target_indices(model, i, cells, specs, index) -> list[np.ndarray] | None:
-    """Per cell of ``cells``: the positions in ``index`` of its ``Post_i`` targets (None if one is missing)."""
+def _target_indices(model, i, cells, specs, index) -> tuple[np.ndarray, np.ndarray] | None:
+    """The positions in ``index`` of the ``Post_i`` targets of every cell of ``cells``, concatenated, and the number
+    per cell: ``(flat, sizes)``; None if a target is missing from ``index``."""
     posts = model.post_each(i, cells, specs) if model.post_each is not None else [model.post(i, c, specs)
                                                                                   for c in cells]  # fmt: skip
-    out = []
+    sizes = np.fromiter((len(post) for post in posts), dtype=np.int64, count=len(posts))
     if index and all(isinstance(c, (int, np.integer)) for c in index) and 0 <= min(index) and max(index) < 4 * len(
-            index) + 1024:  # small non-negative integer cells (decomposition ids): one array lookup per cell
+            index) + 1024:  # small non-negative integer cells (decomposition ids): one array lookup for all
         lookup = np.full(max(index) + 2, -1, dtype=np.int64)
         lookup[np.fromiter(index, dtype=np.int64, count=len(index))] = np.fromiter(index.values(), dtype=np.int64,
                                                                                    count=len(index))  # fmt: skip
-        for post in posts:
-            ids = np.fromiter(post, dtype=np.int64, count=len(post))
-            ids = lookup[np.minimum(np.maximum(ids, -1), len(lookup) - 1)]  # -1: outside the reachable cells
-            if len(ids) and ids.min() < 0:
-                return None
-            out.append(ids)
-        return out
-    for post in posts:
-        ids = [index.get(t) for t in post]
-        if None in ids:
+        flat = np.fromiter(itertools.chain.from_iterable(posts), dtype=np.int64, count=int(sizes.sum()))
+        flat = lookup[np.minimum(np.maximum(flat, -1), len(lookup) - 1)]  # -1: outside the reachable cells
+        if len(flat) and flat.min() < 0:
             return None
-        out.append(np.asarray(ids, dtype=np.int64))
-    return out
+        return flat, sizes
+    ids = [index.get(t) for post in posts for t in post]
+    if None in ids:
+        return None
+    return np.asarray(ids, dtype=np.int64), sizes
 
 
 _TABLE_CONFIGS = 2048  # most automaton configurations for the tables of _cost_to_go_tables
@@ -202,6 +199,13 @@ def _cost_to_go_tables(ctx: _AgentContext, budget):
         succ.append(row)
         done += 1
     Q = len(configs)
+    padded = []  # per label: (Q, most moves) configuration indices of the moves, Q (an inf column) as padding
+    for lab in range(len(label_list)):
+        width = max([1] + [len(succ[q][lab]) for q in range(Q)])
+        table = np.full((Q, width), Q, dtype=np.int64)
+        for q in range(Q):
+            table[q, : len(succ[q][lab])] = succ[q][lab]
+        padded.append(table)
     weight = np.array([0.0 if aut.is_final(q) else 1.0 for q in configs])
     values = [None] * (horizon + 1)
     values[horizon] = np.where(weight == 0, 0.0, inf)[None, :].repeat(len(cells[horizon]), axis=0)
@@ -214,20 +218,23 @@ def _cost_to_go_tables(ctx: _AgentContext, budget):
             rows = np.flatnonzero(label_of[k + 1] == lab)
             if not len(rows):
                 continue
-            block = later[rows]
-            for q in range(Q):
-                moves = succ[q][lab]
-                if moves:
-                    best[rows, q] = block[:, moves].min(axis=1)
+            # every configuration's moves on this label at once: later padded with an inf column (index Q), a
+            # chunk of rows at a time (at most about 2**22 gathered values)
+            moves = padded[lab]
+            chunk = max(1, (1 << 22) // max(1, moves.size))
+            for start in range(0, len(rows), chunk):
+                part = rows[start : start + chunk]
+                block = np.concatenate([later[part], np.full((len(part), 1), inf)], axis=1)
+                best[part] = block[:, moves].min(axis=2)
         specs = tuple(ctx.spec(j, k) for j in model.neighbors[i])
         targets = _target_indices(model, i, cells[k], specs, index[k + 1])
         if targets is None:
             return None
-        sizes = np.array([len(t) for t in targets], dtype=np.int64)
+        flat, sizes = targets
         now = np.full((len(cells[k]), Q), inf)
         nonempty = sizes > 0
         if nonempty.any():
-            gathered = best[np.concatenate(targets)]
+            gathered = best[flat]
             starts = (np.cumsum(sizes) - sizes)[nonempty]
             now[nonempty] = np.minimum.reduceat(gathered, starts, axis=0)
         values[k] = now + weight[None, :]
