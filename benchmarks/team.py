@@ -163,7 +163,8 @@ def centralized_throughput(timeout: float) -> None:
     """Step 4 alone, batched (numpy, default) against node by node (``search="astar"``), in one process."""
     print(f"\n== centralized search (step 4) alone: batched vs node-by-node A*, timeout {timeout:g} s; "
           "seconds include the agents' cost-to-go estimates; states = nodes expanded (joint and intermediate)")
-    print(f"{'instance':<18} {'search':<8} {'status':<10} {'seconds':>8} {'states':>10} {'states/s':>10} {'cost':>5}")
+    print(f"{'instance':<18} {'search':<8} {'status':<10} {'seconds':>8} {'states':>10} {'states/s':>10} {'cost':>5} "
+          f"{'estimates s':>11} {'states/s without':>16}")  # fmt: skip
     for n, graph in ((2, "path"), (3, "path"), (4, "path"), (6, "path"), (2, "star"), (3, "star"), (4, "star"),
                      (4, "formation")):  # fmt: skip
         data = family(n, graph, 20)
@@ -178,12 +179,14 @@ def centralized_throughput(timeout: float) -> None:
             try:
                 out = centralized(model, automata, horizon=problem.horizon, budget=budget, search=search)
                 status = "found" if out.run is not None else "infeasible"
+                estimates = out.stats.get("estimate_seconds")
             except SearchBudgetExceeded:
-                out, status = None, "T/O"
+                out, status, estimates = None, "T/O", None
             seconds = time.perf_counter() - t0
             cost = plan_cost(problem, out.run) if out is not None and out.run is not None else "-"
+            rest = "-" if estimates is None else f"{estimates:11.3f} {budget.states / (seconds - estimates):>16.0f}"
             print(f"{data['name']:<18} {search:<8} {status:<10} {seconds:8.2f} {budget.states:>10} "
-                  f"{budget.states / seconds:>10.0f} {cost:>5}", flush=True)  # fmt: skip
+                  f"{budget.states / seconds:>10.0f} {cost:>5} {rest}", flush=True)  # fmt: skip
 
 
 def explicit_product(problem, *, max_states: int, timeout: float) -> dict:

@@ -11,6 +11,7 @@ from __future__ import annotations
 
 import heapq
 import itertools
+import time
 from fractions import Fraction  # noqa: F401 - used by the doctests
 
 import numpy as np
@@ -294,15 +295,17 @@ def centralized(model, automata, *, horizon, budget, reach=None, search: str = "
     method = "centralized product (step 4)"
     if horizon is not None:
         reach = reach if reach is not None else reachable_cells(model, horizon, budget=budget)
+        t0 = time.perf_counter()
         heuristics = [_cost_to_go(model, i, aut, horizon=horizon, reach=reach, budget=budget)
                       for i, aut in enumerate(automata)]  # fmt: skip
-        stats: dict = {"search": search}
+        stats: dict = {"search": search, "estimate_seconds": round(time.perf_counter() - t0, 6)}
         if search == "batched":
             try:
                 cells = batched_search(model, automata, heuristics, horizon=horizon, delay=product.delay,
                                        budget=budget, reach=reach, stats=stats)  # fmt: skip
             except Declined as why:
-                stats = {"search": "astar", "batched_declined": str(why)}  # node by node below
+                stats = {"search": "astar", "batched_declined": str(why),
+                         "estimate_seconds": stats["estimate_seconds"]}  # node by node below
             else:
                 if cells is None:
                     return SynthesisOutcome(None, method, proven_infeasible=True, stats=stats)
