@@ -380,6 +380,17 @@ def test_cli_solve_writes_outputs(tmp_path, capsys):
     assert "status: solved" in capsys.readouterr().out
 
 
+def test_cli_solve_overrides_transitions_and_realisation(tmp_path):
+    out = tmp_path / "flow"
+    args = ["solve", str(EXAMPLES / "two_agents.yaml"), "--out", str(out), "--transitions", "flow",
+            "--realisation", "optimal"]  # fmt: skip
+    assert main(args) == 0
+    plan = json.loads((out / "plan.json").read_text(encoding="utf-8"))
+    assert plan["transitions"] == "flow" and plan["stats"]["realisation"]["used"] == "optimal inputs"
+    assert main(["solve", str(EXAMPLES / "hub_six_leaves.yaml"), "--out", str(tmp_path / "paper"),
+                 "--transitions", "paper", "--realisation", "law"]) == 1  # the law needs 1.63 v_max: not verified
+
+
 def test_cli_solve_infeasible_and_bad_scenario(tmp_path, capsys):
     data = copy.deepcopy(_data("two_agents"))
     data["agents"][1]["formula"] = "F[0,0.2] b"

@@ -125,6 +125,13 @@ def _solve(scenario, args) -> int:
     from .io.progress import search_progress
     from .team.plan import synthesize
 
+    transitions = getattr(args, "transitions", None)
+    if transitions is not None:  # --transitions overrides abstraction.transitions
+        from .io.scenario import Scenario
+
+        spec = scenario.spec
+        scenario = Scenario(spec.model_copy(update={"abstraction": spec.abstraction.model_copy(
+            update={"transitions": transitions})}), scenario.source)  # fmt: skip
     with search_progress(f"building {scenario.name}", quiet=args.quiet) as progress:
         problem = scenario.problem(progress=progress)
     options = scenario.synthesis_options()
@@ -235,6 +242,8 @@ def build_parser() -> argparse.ArgumentParser:
     p.add_argument("--strategy", choices=["auto", "paper", "best_response", "prioritized", "centralized"], default=None)
     p.add_argument("--max-states", type=int, default=None)
     p.add_argument("--timeout", type=float, default=None, help="seconds")
+    p.add_argument("--transitions", choices=["paper", "flow"], default=None,
+                   help="the abstraction's transitions: the paper's Euler step or the exact flow (practical mode)")
     p.add_argument("--realisation", choices=["auto", "law", "optimal"], default=None,
                    help="closed-loop inputs: the paper's transition law, the optimal inputs, or the law then the "
                         "optimal inputs when the law fails (auto)")  # fmt: skip

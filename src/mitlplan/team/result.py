@@ -311,10 +311,11 @@ class TeamPlan:
                              f"{ratio:>14}")  # fmt: skip
         for failure in self.verification:
             lines.append(f"check failed: {failure}")
-        used = (self.stats or {}).get("realisation", {}).get("used")
-        if used == "optimal inputs":
-            lines.append(f"closed loop: optimal inputs (the transition law needs "
-                         f"{self.stats['realisation']['transition_law_max_ratio']:.3f} v_max)")  # fmt: skip
+        tried = (self.stats or {}).get("realisation", {})
+        if tried.get("used") == "optimal inputs":
+            law = tried.get("transition_law_max_ratio")
+            lines.append("closed loop: optimal inputs" + ("" if law is None else
+                         f" (the transition law needs {law:.3f} v_max)"))  # fmt: skip
         st = self.stats
         if st:
             lines.append(f"product states {st.get('product_states')}, {st.get('seconds')} s search, "
