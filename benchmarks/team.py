@@ -246,10 +246,21 @@ def run_strategy(problem, strategy: str, timeout: float) -> dict:
         "states": st.get("product_states"),
         "stages": stages,
         "rate": (st.get("product_states") or 0) / central if central and strategy == "centralized" else None,
-        "realised_by": st.get("realisation", {}).get("used"),
-        "law_ratio": st.get("realisation", {}).get("transition_law_max_ratio"),
-        "optimal_ratio": st.get("realisation", {}).get("optimal_inputs_max_ratio"),
+        **realisation(st),
     }
+
+
+def realisation(stats: dict) -> dict:
+    """Which closed loop step 5 used, and the largest input ratio of the law and of the optimal inputs."""
+    tried = stats.get("realisation", {})
+    return {"realised_by": tried.get("used"), "law_ratio": tried.get("transition_law_max_ratio"),
+            "optimal_ratio": tried.get("optimal_inputs_max_ratio")}  # fmt: skip
+
+
+def ratios_line(name: str, which: str, r: dict) -> str:
+    """``name which: max |v|/v_max <law> with the transition law, <opt> with the optimal inputs``."""
+    law, opt = ("-" if v is None else f"{v:.2f}" for v in (r["law_ratio"], r["optimal_ratio"]))
+    return f"{name} {which}: max |v|/v_max {law} with the transition law, {opt} with the optimal inputs"
 
 
 def run_decentralized(problem, which: str, timeout: float) -> dict:
@@ -271,11 +282,8 @@ def run_decentralized(problem, which: str, timeout: float) -> dict:
         return {"status": status, "seconds": seconds, "states": budget.states}
     plan = verify_run(problem, outcome.run, method=which, model=model)  # step 5, not timed
     status = "ok" if plan.verified else "ok*"
-    tried = plan.stats["realisation"]
     return {"status": status, "seconds": seconds, "states": budget.states, "failures": plan.verification,
-            "max_ratio": float(plan.simulation.max_input_ratio.max()), "realised_by": tried["used"],
-            "law_ratio": tried.get("transition_law_max_ratio"),
-            "optimal_ratio": tried.get("optimal_inputs_max_ratio")}  # fmt: skip
+            "max_ratio": float(plan.simulation.max_input_ratio.max()), **realisation(plan.stats)}  # fmt: skip
 
 
 def machine() -> str:
@@ -381,20 +389,17 @@ def main() -> None:
             r = run_decentralized(problem, which, args.timeout)
             cells.append(f"{r['status']} {r['seconds']:6.2f}s {r['states']:>8}")
             if r["status"] == "ok*":
-                unverified.append(f"{data['name']} {which}: max |v|/v_max {r['law_ratio']:.2f} with the transition "
-                                  f"law, {r['optimal_ratio']:.2f} with the optimal inputs")  # fmt: skip
+                unverified.append(ratios_line(data["name"], which, r))
             elif r["status"] == "ok" and r["realised_by"] == "optimal inputs":
-                optimal.append(f"{data['name']} {which}: max |v|/v_max {r['law_ratio']:.2f} with the transition "
-                               f"law, {r['optimal_ratio']:.2f} with the optimal inputs (used)")  # fmt: skip
+                optimal.append(ratios_line(data["name"], which, r) + " (used)")
         if n <= args.central_max:
             r = run_strategy(problem, "centralized", args.timeout)
             tag = {"solved": "ok" if r["verified"] else "ok*", "infeasible": "inf", "budget_exhausted": "T/O"}
             cells.append(f"{tag[r['status']]} {r['seconds']:6.2f}s {r['states'] or 0:>8}")
-            ratios = f"max |v|/v_max {r['law_ratio'] or 0:.2f} with the transition law, {r['optimal_ratio'] or 0:.2f} "
             if r["status"] == "solved" and not r["verified"]:
-                unverified.append(f"{data['name']} centralized: {ratios}with the optimal inputs")
+                unverified.append(ratios_line(data["name"], "centralized", r))
             elif r["verified"] and r["realised_by"] == "optimal inputs":
-                optimal.append(f"{data['name']} centralized: {ratios}with the optimal inputs (used)")
+                optimal.append(ratios_line(data["name"], "centralized", r) + " (used)")
         else:
             cells.append("skipped")
         if n <= args.explicit_n:

@@ -87,10 +87,38 @@ def read_lam_dt(lam: object, dt: object) -> tuple[float, Fraction]:
         raise ParameterError(f"lam must be a number in [0, 1), got {lam!r}") from None
     if not (math.isfinite(lam_f) and 0 <= lam_f < 1):
         raise ParameterError(f"lam must satisfy 0 <= lam < 1, got {lam!r}")
+    return lam_f, read_dt(dt)
+
+
+def read_dt(dt: object) -> Fraction:
+    """Validate ``dt > 0`` and read it exactly.
+
+    Parameters
+    ----------
+    dt : object
+        The time step.
+
+    Returns
+    -------
+    Fraction
+        ``dt``.
+
+    Raises
+    ------
+    ParameterError
+        If ``dt <= 0``.
+    TimeValueError
+        If ``dt`` is not an exact non-negative number.
+
+    Examples
+    --------
+    >>> read_dt("0.2")
+    Fraction(1, 5)
+    """
     h = to_fraction(dt, what="dt")
     if h <= 0:
         raise ParameterError(f"dt must be > 0, got {format_fraction(h)}")
-    return lam_f, h
+    return h
 
 
 def neighbour_tuple(system: CoupledSystem, decomposition: Decomposition, agent: int,
@@ -203,7 +231,7 @@ def transition_coefficients(n_neighbours: int, dt: object, transitions: str = "p
     """
     if transitions not in TRANSITIONS:
         raise TransitionError(f"transitions must be one of {', '.join(map(repr, TRANSITIONS))}, got {transitions!r}")
-    h = float(read_lam_dt(0, dt)[1])
+    h = float(read_dt(dt))
     if transitions == "paper":
         return 1.0 - n_neighbours * h, h
     if n_neighbours == 0:

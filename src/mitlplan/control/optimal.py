@@ -30,11 +30,12 @@ import numpy as np
 from scipy.linalg import expm
 from scipy.optimize import linprog
 from scipy.sparse import coo_matrix
+from shapely.geometry.polygon import orient
 
 from ..abstraction.decomposition import Decomposition
-from ..abstraction.transitions import TransitionError, read_lam_dt
+from ..abstraction.transitions import TransitionError, read_dt
 from ..dynamics.coupled import CoupledSystem
-from .simulate import SimulationResult, _crossed, _read_plan
+from .simulate import SimulationResult, _read_plan, _read_start, _result
 
 MAX_VARIABLES = 200_000  # inputs in one linear program (sub-steps x agents x dim)
 
@@ -99,7 +100,7 @@ def optimal_inputs(system: CoupledSystem, decomposition: Decomposition, joint_ce
     >>> res.ok, res.method, round(float(res.max_input_ratio.max()), 3)
     (True, 'optimal', 0.407)
     """
-    _, h = read_lam_dt(0, dt)  # validates dt > 0 and reads it exactly
+    h = read_dt(dt)
     for name, value, low in (("substeps", substeps, 1), ("sides", sides, 4), ("samples_per_step", samples_per_step, 1),
                              ("loop_periods", loop_periods, 1)):  # fmt: skip
         if isinstance(value, bool) or not isinstance(value, int) or value < low:
@@ -108,14 +109,8 @@ def optimal_inputs(system: CoupledSystem, decomposition: Decomposition, joint_ce
         # > 0: the program's cells are closed, cells_at's boxes half-open (a landing on an edge may count next door)
         raise TransitionError(f"margin must be a number in (0, 0.5), got {margin!r}")
     plan = _read_plan(system, decomposition, joint_cells)
-    x = np.asarray(x0, dtype=float)
+    x = _read_start(system, decomposition, plan, x0)
     n, dim = system.n_agents, system.dim
-    if x.shape != (n, dim):
-        raise TransitionError(f"x0 must have shape ({n}, {dim}), got {x.shape}")
-    start_cells = decomposition.cells_at(x)
-    if not np.array_equal(start_cells, plan[0]):
-        bad = [str(system.names[i]) for i in range(n) if start_cells[i] != plan[0][i]]
-        raise TransitionError(f"x0 puts agent(s) {', '.join(bad)} outside the starting cells")
     n_steps = plan.shape[0] - 1
     if loop_start is not None and not (0 <= loop_start < n_steps and tuple(plan[-1]) == tuple(plan[loop_start])):
         raise TransitionError(f"loop_start must index an earlier step whose cells the last step repeats, got "
@@ -136,8 +131,7 @@ def optimal_inputs(system: CoupledSystem, decomposition: Decomposition, joint_ce
     q = -(-samples_per_step // m)  # dense points per sub-step
     fractions = np.linspace(0.0, hs, q + 1)
     parts = [_discretise(system.laplacian, float(r)) for r in fractions]
-    ts, xs, vs, steps, samples, crossed = [], [], [], [], [x.copy()], []
-    ratio = np.zeros((n_steps, n))
+    ts, xs, vs, samples = [], [], [], [x.copy()]
     for k in range(n_steps):
         tk, xk, vk = [], [], []
         for s in range(m):
@@ -150,24 +144,11 @@ def optimal_inputs(system: CoupledSystem, decomposition: Decomposition, joint_ce
                 vk.append(u)
             x = xk[-1]
         tk[-1] = float((k + 1) * h)
-        xk_arr, vk_arr = np.stack(xk), np.stack(vk)
         ts.append(np.array(tk))
-        xs.append(xk_arr)
-        vs.append(vk_arr)
-        steps.append(np.full(len(tk), k))
-        ratio[k] = np.linalg.norm(vk_arr, axis=2).max(axis=0) / system.v_max
-        crossed.append(tuple(_crossed(decomposition, xk_arr[:, i, :]) for i in range(n)))
+        xs.append(np.stack(xk))
+        vs.append(np.stack(vk))
         samples.append(x.copy())
-    samples_arr = np.stack(samples)
-    sample_cells = decomposition.cells_at(samples_arr.reshape(-1, dim)).reshape(plan.shape)
-    return SimulationResult(
-        t=np.concatenate(ts) if ts else np.array([0.0]), x=np.concatenate(xs) if xs else samples_arr[:1].copy(),
-        v=np.concatenate(vs) if vs else np.zeros_like(samples_arr[:1]), step=np.concatenate(steps) if steps else
-        np.zeros(1, dtype=np.int64), sample_times=tuple(k * h for k in range(n_steps + 1)), samples=samples_arr,
-        planned_cells=plan, sample_cells=sample_cells, landed=sample_cells == plan, crossed=tuple(crossed),
-        input_ratio=ratio, laws=tuple(() for _ in range(n_steps)), v_max=system.v_max, method="optimal",
-        certificate=None, program_bound=bound,
-    )  # fmt: skip
+    return _result(system, decomposition, plan, h, ts, xs, vs, samples, "optimal", program_bound=bound)
 
 
 def _discretise(laplacian: np.ndarray, h: float) -> tuple[np.ndarray, np.ndarray]:
@@ -192,9 +173,7 @@ def _cell_halfspaces(decomposition: Decomposition, cell_id: int, margin: float) 
         return np.vstack([eye, -eye]), np.concatenate([hi - pad, -(lo + pad)])
     poly = cell.geometry  # a 2-D piece cut by a region boundary
     if poly.convex_hull.area - poly.area <= 1e-9 * poly.area:
-        ring = np.asarray(poly.exterior.coords)[:-1]
-        if _signed_area(ring) < 0:
-            ring = ring[::-1]
+        ring = np.asarray(orient(poly, sign=1.0).exterior.coords)[:-1]  # counter-clockwise
         edge = np.roll(ring, -1, axis=0) - ring
         normal = np.stack([edge[:, 1], -edge[:, 0]], axis=1)  # outward for a counter-clockwise ring
         length = np.linalg.norm(normal, axis=1)
@@ -213,11 +192,6 @@ def _cell_halfspaces(decomposition: Decomposition, cell_id: int, margin: float) 
     half = poly.boundary.distance(Point(*c)) / np.sqrt(2) * (1 - 2 * margin)  # holes included
     eye = np.eye(2)
     return np.vstack([eye, -eye]), np.concatenate([c + half, -(c - half)])
-
-
-def _signed_area(ring: np.ndarray) -> float:
-    x, y = ring[:, 0], ring[:, 1]
-    return 0.5 * float(np.dot(x, np.roll(y, -1)) - np.dot(y, np.roll(x, -1)))
 
 
 def _solve(A, B, x0, plan, decomposition, v_max, m, sides, margin, loop_start) -> tuple[np.ndarray, float]:

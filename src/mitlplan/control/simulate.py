@@ -341,18 +341,14 @@ def simulate(system: CoupledSystem, decomposition: Decomposition, joint_cells: S
         raise TransitionError("R (a certificate) needs transitions='paper': the conditions certify the paper's "
                               "transitions only")  # fmt: skip
     plan = _read_plan(system, decomposition, joint_cells)
-    x = np.asarray(x0, dtype=float)
-    if x.shape != (system.n_agents, system.dim):
-        raise TransitionError(f"x0 must have shape ({system.n_agents}, {system.dim}), got {x.shape}")
+    x = _read_start(system, decomposition, plan, x0)
     abstractions = [AgentAbstraction(decomposition, system, i, lam_f, h, transitions=transitions)
                     for i in range(system.n_agents)]  # fmt: skip
     n_steps = plan.shape[0] - 1
     hf = float(h)
     m = samples_per_step
     s = np.linspace(0.0, 1.0, m + 1)
-    ts, xs, vs, steps = [], [], [], []
-    samples = [x.copy()]
-    laws_all, crossed_all, ratio = [], [], np.zeros((n_steps, system.n_agents))
+    ts, xs, vs, samples, laws_all = [], [], [], [x.copy()], []
     for k in range(n_steps):
         if progress is not None:
             progress({"step": k, "steps": n_steps})
@@ -374,35 +370,52 @@ def simulate(system: CoupledSystem, decomposition: Decomposition, joint_cells: S
         ts.append(tk)
         xs.append(xk)
         vs.append(vk)
-        steps.append(np.full(m + 1, k))
-        ratio[k] = np.linalg.norm(vk, axis=2).max(axis=0) / system.v_max
-        crossed_all.append(tuple(_crossed(decomposition, xk[:, i, :]) for i in range(system.n_agents)))
         laws_all.append(tuple(laws))
         x = xk[-1].copy()
         samples.append(x.copy())
-    samples_arr = np.stack(samples)
-    sample_cells = decomposition.cells_at(samples_arr.reshape(-1, system.dim)).reshape(plan.shape)
-    landed = sample_cells == plan
-    if not landed[0].all():
-        bad = [i for i in range(system.n_agents) if not landed[0, i]]
-        raise TransitionError(
-            f"x0 puts agent(s) {', '.join(str(system.names[i]) for i in bad)} outside the starting cells "
-            f"{[int(plan[0, i]) for i in bad]} (found {[int(sample_cells[0, i]) for i in bad]})"
-        )
     cert = None
     if R is not None:
         cert = check_parameters(system, R=R, lam=lam_f, dmax=decomposition.max_diameter, dt=h, bound=bound)
-    dim = system.dim
-    empty = np.zeros((0, system.n_agents, dim))
+    return _result(system, decomposition, plan, h, ts, xs, vs, samples, method, laws=tuple(laws_all),
+                   certificate=cert)  # fmt: skip
+
+
+def _read_start(system: CoupledSystem, decomposition: Decomposition, plan: np.ndarray, x0: object) -> np.ndarray:
+    """``x0`` as an ``(N, dim)`` array, every agent inside its starting cell ``plan[0]``."""
+    x = np.asarray(x0, dtype=float)
+    if x.shape != (system.n_agents, system.dim):
+        raise TransitionError(f"x0 must have shape ({system.n_agents}, {system.dim}), got {x.shape}")
+    found = decomposition.cells_at(x)
+    bad = [i for i in range(system.n_agents) if found[i] != plan[0, i]]
+    if bad:
+        raise TransitionError(
+            f"x0 puts agent(s) {', '.join(str(system.names[i]) for i in bad)} outside the starting cells "
+            f"{[int(plan[0, i]) for i in bad]} (found {[int(found[i]) for i in bad]})"
+        )
+    return x
+
+
+def _result(system: CoupledSystem, decomposition: Decomposition, plan: np.ndarray, h: Fraction, ts: list,
+            xs: list, vs: list, samples: list, method: str, *, laws: tuple | None = None,
+            certificate: ParameterReport | None = None, program_bound: float | None = None) -> SimulationResult:
+    """The :class:`SimulationResult` of per-step dense pieces (times, positions, inputs) and the samples at
+    ``k dt``: the step indices, the input ratios per step, the cells crossed and the landings are measured here."""
+    n_steps = plan.shape[0] - 1
+    samples_arr = np.stack(samples)
+    sample_cells = decomposition.cells_at(samples_arr.reshape(-1, system.dim)).reshape(plan.shape)
+    ratio = np.zeros((n_steps, system.n_agents))
+    for k, vk in enumerate(vs):
+        ratio[k] = np.linalg.norm(vk, axis=2).max(axis=0) / system.v_max
+    crossed = tuple(tuple(_crossed(decomposition, xk[:, i, :]) for i in range(system.n_agents)) for xk in xs)
     return SimulationResult(
         t=np.concatenate(ts) if ts else np.array([0.0]),
         x=np.concatenate(xs) if xs else samples_arr[:1].copy(),
-        v=np.concatenate(vs) if vs else np.zeros_like(samples_arr[:1]) if n_steps else empty,
-        step=np.concatenate(steps) if steps else np.zeros(1, dtype=np.int64),
+        v=np.concatenate(vs) if vs else np.zeros((0, system.n_agents, system.dim)),
+        step=np.concatenate([np.full(len(tk), k) for k, tk in enumerate(ts)]) if ts else np.zeros(1, dtype=np.int64),
         sample_times=tuple(k * h for k in range(n_steps + 1)),
-        samples=samples_arr, planned_cells=plan, sample_cells=sample_cells, landed=landed,
-        crossed=tuple(crossed_all), input_ratio=ratio, laws=tuple(laws_all), v_max=system.v_max, method=method,
-        certificate=cert,
+        samples=samples_arr, planned_cells=plan, sample_cells=sample_cells, landed=sample_cells == plan,
+        crossed=crossed, input_ratio=ratio, laws=laws if laws is not None else tuple(() for _ in range(n_steps)),
+        v_max=system.v_max, method=method, certificate=certificate, program_bound=program_bound,
     )
 
 
