@@ -93,8 +93,7 @@ def joint_response(model: TeamModel, automata, group: tuple[int, ...], runs: dic
     sub = Budget(max_states if left is None else min(max_states, left), budget.timeout)
     sub.start = budget.start  # the caller's clock: its time limit holds inside
     try:
-        outcome = centralized(follow, local, horizon=horizon, budget=sub,
-                              reach=reachable_cells(follow, horizon, budget=sub))  # fmt: skip
+        outcome = centralized(follow, local, horizon=horizon, budget=sub)
     except SearchBudgetExceeded:
         budget.check_time()  # the caller's time is up: say so; otherwise only this group's share ran out
         outcome = None
