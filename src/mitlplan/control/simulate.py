@@ -356,7 +356,8 @@ def simulate(system: CoupledSystem, decomposition: Decomposition, joint_cells: S
         laws = []
         for i in range(system.n_agents):
             nb = tuple(int(config[j]) for j in system.neighbors(i))
-            laws.append(law_for(abstractions[i], int(config[i]), nb, int(plan[k + 1][i]), x[i], check_start=(k == 0)))
+            # the start was checked by _read_start; later steps start at landing points
+            laws.append(law_for(abstractions[i], int(config[i]), nb, int(plan[k + 1][i]), x[i], check_start=False))
         t0, t1 = float(k * h), float((k + 1) * h)
         tk = np.linspace(t0, t1, m + 1)
         tk[0], tk[-1] = t0, t1
