@@ -148,6 +148,38 @@ def fine_star(timeout: float) -> None:
               f"{r['states']} product states{ratio}", flush=True)  # fmt: skip
 
 
+def _post_change(model, dec, i: int, cell: int, specs: tuple, axis: int) -> str:
+    """The least and largest change of coordinate ``axis`` over the cells of ``Post_i`` on the same line."""
+    here = dec.centre(cell)
+    moved = [t[axis] - here[axis] for t in map(dec.centre, model.post(i, cell, specs))
+             if abs(t[1 - axis] - here[1 - axis]) < 1e-9]  # fmt: skip
+    return f"{min(moved):+.0f}..{max(moved):+.0f}"
+
+
+def star_reach() -> None:
+    """How far one step of ``Post_i`` lets a star's leaf move away from the hub, and the hub away from its leaves.
+
+    For ``star10_20x20`` with both transitions and ``lam`` 0.6 and 0.9: a leaf ``d`` cells to the right of the hub
+    (the hub and the other leaves held at their starts), and the hub ``u`` cells above the leaves' starts. Printed:
+    the least and the largest change of that distance over the cells of ``Post_i`` in the same row or column.
+    """
+    print("\n== one step of Post_i on star10_20x20: leaf d cells right of the hub, hub u cells above its start "
+          "(the others at their starts); change of d (leaf) and of u (hub) over Post_i")
+    for transitions in ("paper", "flow"):
+        for lam in (0.6, 0.9):
+            data = family(10, "star", 20)
+            data["abstraction"].update(lam=lam, transitions=transitions)
+            problem = parse_scenario(data).problem()
+            model, dec = problem.team_model(), problem.decomposition
+            hub = model.initial[0]
+            cx, cy = dec.centre(hub)
+            leaf = " ".join(f"d={d}:{_post_change(model, dec, 1, dec.cell_at((cx + d, cy)), (hub,), 0)}"
+                            for d in range(1, 8))  # fmt: skip
+            hub_moves = " ".join(f"u={u}:{_post_change(model, dec, 0, dec.cell_at((cx, cy + u)), model.initial[1:], 1)}"
+                                 for u in range(4))  # fmt: skip
+            print(f"  {transitions:<5} lam {lam}: leaf {leaf} | hub {hub_moves}")
+
+
 def plan_cost(problem, run) -> int:
     """The centralized search's cost of a finite joint run: (agent, step < horizon) pairs whose sampled prefix does
     not yet satisfy the agent's formula (independent of the search: from the labels and ``holds``)."""
@@ -346,6 +378,7 @@ def main() -> None:
     ap.add_argument("--flow", action="store_true", help="only the family with transitions 'flow'")
     ap.add_argument("--lam", type=float, default=None, help="with --flow: this lam instead of the family's 0.6")
     ap.add_argument("--throughput", action="store_true", help="only the centralized search, batched vs A*")
+    ap.add_argument("--star-reach", action="store_true", help="only one step of Post_i for the star's leaf and hub")
     args = ap.parse_args()
     print(machine())
     if args.profile:
@@ -359,6 +392,9 @@ def main() -> None:
         return
     if args.throughput:
         centralized_throughput(max(args.timeout, 20.0))
+        return
+    if args.star_reach:
+        star_reach()
         return
     if args.quick:
         instances = [(n, "path", 20) for n in (2, 4)] + [(10, "path", 50)]
@@ -415,6 +451,7 @@ def main() -> None:
         print(f"  ok (optimal inputs): {line}")
     flow_family(instances, args.timeout)
     fine_star(max(args.timeout, 60.0))
+    star_reach()
     centralized_throughput(max(args.timeout, 20.0))
     print(
         "\nok = verified plan; ok* = consistent joint run whose verification failed (practical mode, e.g. |v| > v_max);"
