@@ -1,11 +1,14 @@
 """How far the returned lassos are from the cheapest lasso of the WTS (docs/automata.md, "What is minimised").
 
-The engine minimises ``tau(entry) + period`` over lassos of the *product*, then shortens the run it found. This
-script draws random small WTS and formulas (seeded), plans with ``find_accepting_run``, and compares the cost
-with the cheapest lasso of at most ``--max-len`` states found by enumerating every lasso of the WTS and judging
-it with ``holds``. It prints how many feasible cases cost more, and the largest gaps.
+The engine minimises ``tau(entry) + period`` over lassos of the *product*, shortens the run it found, and then,
+on small systems, enumerates the system's cheaper lassos (:mod:`mitlplan.wts.cheapest`). This script draws
+random small WTS and formulas (seeded), plans with ``find_accepting_run``, and compares the cost with the
+cheapest lasso of at most ``--max-len`` states found by enumerating every lasso of the WTS and judging it with
+``holds``. It prints how many feasible cases cost more, and the largest gaps. ``--product-only`` turns the
+enumeration off, to show what it adds.
 
     python benchmarks/lasso_gap.py                 # 600 cases, seed 0
+    python benchmarks/lasso_gap.py --product-only  # without the enumeration
     python benchmarks/lasso_gap.py --cases 2000 --seed 1
 """
 
@@ -19,6 +22,7 @@ from fractions import Fraction
 
 from mitlplan import WTS, find_accepting_run, holds
 from mitlplan.logic import ast
+from mitlplan.wts import cheapest
 
 ATOMS = ["p", "q"]
 DURATIONS = [Fraction(1, 2), Fraction(1), Fraction(3, 2), Fraction(2)]
@@ -78,7 +82,11 @@ def main() -> None:
     parser.add_argument("--cases", type=int, default=600)
     parser.add_argument("--seed", type=int, default=0)
     parser.add_argument("--max-len", type=int, default=5)
+    parser.add_argument("--product-only", action="store_true", help="no enumeration of the system's lassos")
     args = parser.parse_args()
+    if args.product_only:
+        cheapest.MAX_STATES = 0
+    enumerated = 0
     rng = random.Random(args.seed)
     feasible = worse = 0
     gaps = []
@@ -90,12 +98,14 @@ def main() -> None:
         if run is None:
             continue
         feasible += 1
+        enumerated += run.stats["lasso_optimal_over"] == "system"
         best = cheapest_lasso(T, phi, args.max_len)
         if best is not None and run.cost > best:
             worse += 1
             gaps.append((run.cost - best, str(phi), run.cost, best))
     print(f"{args.cases} cases, {feasible} feasible; returned lasso costlier than the cheapest lasso of "
-          f"<= {args.max_len} states in {worse} ({100 * worse / max(feasible, 1):.1f}%)")  # fmt: skip
+          f"<= {args.max_len} states in {worse} ({100 * worse / max(feasible, 1):.1f}%); "
+          f"the system's lassos enumerated in {enumerated}")  # fmt: skip
     for _gap, text, cost, best in sorted(gaps, reverse=True)[:8]:
         print(f"  {text:<50} returned {cost}  cheapest {best}")
 

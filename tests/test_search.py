@@ -11,6 +11,7 @@ from hypothesis import strategies as st
 from mitlplan import WTS, SearchBudgetExceeded, holds, parse_mitl
 from mitlplan.logic import ast
 from mitlplan.wts.search import find_accepting_run, search_accepting_run
+from oracle import oracle_holds
 
 ATOMS = ["p", "q"]
 DURATIONS = [Fraction(1, 2), Fraction(1), Fraction(3, 2), Fraction(2)]
@@ -130,6 +131,49 @@ def test_lasso_verdicts_agree_with_enumeration(T, phi):
         T.word(list(run.states), loop_start=run.loop_start)
     else:
         assert not brute_force_lasso_exists(T, phi, 4)
+
+
+def lassos_cheaper_than(T, bound):
+    """Every lasso of T (states, durations including the closing step, loop start) costing less than ``bound``:
+    paths r_0 .. r_{k-1} from an initial state, closed by a transition back to some r_j, enumerated by DFS."""
+    out = []
+    stack = [([s], [], Fraction(0)) for s in T.initial]
+    while stack:
+        states, durs, t = stack.pop()
+        for tr in T.successors(states[-1]):
+            if t + tr.duration >= bound:
+                continue
+            for j, s in enumerate(states):
+                if s == tr.target:
+                    out.append((states, durs + [tr.duration], j))
+            stack.append((states + [tr.target], durs + [tr.duration], t + tr.duration))
+    return out
+
+
+@settings(max_examples=150)
+@given(systems(), formulas())
+def test_lasso_cost_is_the_cheapest_over_the_systems_lassos(T, phi):
+    """No lasso of T cheaper than the returned one satisfies phi, judged by the independent oracle
+    (docs/automata.md, "What is minimised": the enumeration of mitlplan.wts.cheapest finishes on these systems)."""
+    with warnings.catch_warnings():
+        warnings.simplefilter("ignore")
+        result = search_accepting_run(T, phi)
+    if result.run is None:
+        return
+    assert result.stats["lasso_optimal_over"] == "system"
+    cheaper = lassos_cheaper_than(T, result.run.cost)
+    assert len(cheaper) < 20_000  # the check below is exhaustive, not sampled
+    for states, durs, j in cheaper:
+        assert not oracle_holds(phi, T.word(states, loop_start=j, durations=durs)), (states, durs, j)
+
+
+def test_the_product_lasso_waits_the_systems_does_not():
+    """q & F[1,3.5) true on a q-state with a self-loop of 1/2: the product lasso must wait until the F's clock has
+    passed 3.5 before its nodes repeat (cost 3/2 over product lassos); the system's own lasso costs 1/2."""
+    T = WTS(states=["s"], initial=["s"], transitions=[("s", "s", "0.5")], labels={"s": {"q"}})
+    result = search_accepting_run(T, parse_mitl("q & F[1,3.5) true"))
+    assert result.stats["product_lasso_cost"] == "1.5"
+    assert result.run.cost == Fraction(1, 2) and result.stats["lasso_optimal_over"] == "system"
 
 
 def test_exists_run_found_when_enumeration_finds_one():

@@ -530,13 +530,16 @@ def search_accepting_run_tba(
         if found is None:
             return SearchResult("infeasible", None, budget.stats(scale=scale))
         path, loop_start, closing = found
-        run = build_run(product.label, product.scale, path, loop_start, closing, tba.formula)
+        extra = {}
+        run = build_run(product.label, product.scale, path, loop_start, closing, tba.formula, system=system,
+                        report=extra)  # fmt: skip
     else:
+        extra = {}
         path = finite_search(product.initial(), product.successors, product.accepting, budget, horizon)
         if path is None:
             return SearchResult("infeasible", None, budget.stats(scale=scale))
         run = build_run(product.label, product.scale, path, None, None, tba.formula)
-    stats = budget.stats(scale=scale)
+    stats = budget.stats(scale=scale, **extra)
     run = Run(**{**run.__dict__, "stats": stats})
     stats = {**stats, "tba_locations": tuple(n[1] for n, _, _ in path)}
     log.info("found a run of cost %s after %d product states", format_fraction(run.cost), stats["product_states"])

@@ -38,6 +38,7 @@ from ..logic.semantics import holds
 from ..logic.simplify import evaluate_propositional
 from ..logic.words import TimedWord
 from .budget import Budget
+from .cheapest import cheapest_lasso, enumerable
 from .deadlines import missed_deadline, recurrent_goals
 from .dense import build_dense_product, dense_lasso_search
 from .graph import dijkstra, finite_search, lasso_search  # noqa: F401 - dijkstra re-exported
@@ -276,15 +277,20 @@ class SearchResult:
     stats : dict
         ``product_states``, ``product_edges``, ``seconds``, ``scale``, ``method`` (``"on-the-fly"`` or
         ``"dense"``: which search answered) and, for a lasso, ``product_lasso_cost``: the optimum over product
-        lassos (exact, as text), before the run is shortened.
+        lassos (exact, as text), before the run is shortened, and ``lasso_optimal_over``: ``"system"`` when the
+        run's cost is minimal over all lassos of the WTS (the enumeration of :mod:`mitlplan.wts.cheapest`
+        finished), ``"product"`` when it is only known to be minimal over product lassos.
 
     Examples
     --------
     >>> from mitlplan import parse_mitl
     >>> T = WTS(["s0"], ["s0"], [("s0", "s0", 1)])
     >>> result = search_accepting_run(T, parse_mitl("G true"))
-    >>> result.status, bool(result), sorted(result.stats)
-    ('found', True, ['method', 'product_edges', 'product_lasso_cost', 'product_states', 'scale', 'seconds'])
+    >>> result.status, bool(result), result.stats["lasso_optimal_over"], str(result.run.cost)
+    ('found', True, 'system', '1')
+    >>> sorted(result.stats)  # doctest: +NORMALIZE_WHITESPACE
+    ['lasso_optimal_over', 'method', 'product_edges', 'product_lasso_cost', 'product_states', 'scale',
+     'seconds']
     """
 
     status: str
@@ -465,8 +471,14 @@ def _shortcut_lasso(states: list, edges: list, loop_start: int, label, scale: in
     return states, edges, loop_start
 
 
-def build_run(label, scale: int, path, loop_start, closing, formula) -> Run:
+def build_run(label, scale: int, path, loop_start, closing, formula, *, system=None, report: dict | None = None) -> Run:
     """A :class:`Run` from a product path ``[(node, weight into it, action), ...]`` (``node[0]`` is the state).
+
+    A lasso is written in its shortest form and cut at a repeated state when that still satisfies ``formula``
+    (:func:`_shortcut_lasso`). With ``system`` (the searched transition system) small enough, a cheaper lasso of
+    the system is then looked for by enumeration (:func:`mitlplan.wts.cheapest.cheapest_lasso`), and
+    ``report["lasso_optimal_over"]`` says over which lassos the returned cost is minimal: ``"system"`` when the
+    enumeration finished, else ``"product"``.
 
     Parameters
     ----------
@@ -482,6 +494,10 @@ def build_run(label, scale: int, path, loop_start, closing, formula) -> Run:
         The closing edge ``(node, weight, action)`` of a lasso.
     formula : Formula or None
         Recorded in the run.
+    system : TransitionSystem, optional
+        The system searched, for the cheapest-lasso check.
+    report : dict, optional
+        Receives ``"lasso_optimal_over"`` for a lasso.
 
     Returns
     -------
@@ -500,8 +516,18 @@ def build_run(label, scale: int, path, loop_start, closing, formula) -> Run:
     if loop_start is not None:
         edges.append((closing[1], closing[2]))
         states, edges, loop_start = _compress_lasso(states, edges, loop_start)
+        optimal_over = "product"
         if formula is not None:
             states, edges, loop_start = _shortcut_lasso(states, edges, loop_start, label, scale, formula)
+            cost = sum(w for w, _a in edges)
+            if system is not None and enumerable(system, scale, cost):
+                found = cheapest_lasso(system, label, scale, formula, cost)
+                if found != "budget":
+                    optimal_over = "system"
+                    if found is not None:
+                        states, edges, loop_start = _compress_lasso(*found)
+        if report is not None:
+            report["lasso_optimal_over"] = optimal_over
     times = [Fraction(0)]
     for w, _a in edges[: len(states) - 1]:
         times.append(times[-1] + Fraction(w, scale))
@@ -617,8 +643,8 @@ def search_accepting_run(
         if found is None:
             return SearchResult("infeasible", None, budget.stats(scale=scale, method=used))
         path, loop_start, closing = found
-        run = build_run(product.label, scale, path, loop_start, closing, phi)
         extra = {"product_lasso_cost": format_fraction(Fraction(sum(w for _, w, _ in path) + closing[1], scale))}
+        run = build_run(product.label, scale, path, loop_start, closing, phi, system=system, report=extra)
     else:
         extra = {}
         path = finite_search(
