@@ -32,6 +32,27 @@ def test_plan_errors_are_one_line_on_stderr(capsys):
     assert "lower bound > upper bound" in capsys.readouterr().err
 
 
+def test_plan_infeasible_finite_horizon_and_warnings_are_one_line_each(tmp_path, capsys):
+    """A finite-horizon search that finds nothing reports "infeasible" (it once crashed on a missing statistic), and
+    the library's warnings print as one line each, without the library's source locations."""
+    wts = tmp_path / "w.json"
+    wts.write_text(json.dumps({"states": ["s0"], "initial": ["s0"], "transitions": [["s0", "s0", 1]],
+                               "labels": {"s0": ["a"]}}))  # fmt: skip
+    assert main(["plan", str(wts), "G !a & F zz", "--horizon", "1"]) == 1
+    out, err = capsys.readouterr()
+    assert "infeasible" in out and "on-the-fly search" in out
+    lines = err.strip().splitlines()
+    assert len(lines) == 2 and all(line.startswith("mitlplan plan: warning: ") for line in lines), lines
+    assert "zz" in lines[0] and "horizon of 1 transitions" in lines[1] and ".py" not in err
+
+
+def test_plan_rejects_negative_budgets(capsys):
+    assert main(["plan", "examples/paper_wts.yaml", "F green", "--max-states", "-5"]) == 2
+    assert "max_states must be None or an int >= 0, got -5" in capsys.readouterr().err
+    assert main(["plan", "examples/paper_wts.yaml", "F green", "--timeout", "-1"]) == 2
+    assert "timeout must be None or a number of seconds >= 0, got -1.0" in capsys.readouterr().err
+
+
 def test_tba_command_formats(tmp_path, capsys):
     assert main(["tba", "F[0.5,1.7] green", "--format", "dot"]) == 0
     assert capsys.readouterr().out.startswith("digraph")

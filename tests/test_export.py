@@ -67,6 +67,16 @@ def test_render_tba_formats_and_errors():
         render_tba("G F a", "dot")
 
 
+def test_names_that_exports_cannot_write_are_rejected():
+    """DOT and TChecker write the TBA's name unquoted, so it must be an identifier like its locations."""
+    with pytest.raises(AutomatonError, match=r"TBA name 'x-y' is not an identifier"):
+        tba_from_mitl("F a", name="x-y")
+    A = tba_from_mitl("F a")
+    for render in (tba_to_dot, tba_to_tck):
+        with pytest.raises(AutomatonError, match=r"name 'my graph' is not an identifier"):
+            render(A, name="my graph")
+
+
 def test_disjunctive_guards_become_one_edge_per_disjunct():
     tck = tba_to_tck(TEMPLATE)
     assert "edge:TBA:q0:q2:L0{provided: c<5 : do: c=0}" in tck

@@ -176,6 +176,30 @@ def test_the_product_lasso_waits_the_systems_does_not():
     assert result.run.cost == Fraction(1, 2) and result.stats["lasso_optimal_over"] == "system"
 
 
+def test_finite_horizon_ties_go_to_fewer_transitions():
+    """s2 -0.5-> s0 -1-> s0 -1-> s0 and s2 -2-> s2 -0.5-> s0 both reach F(2,4) a at 2.5: the shorter one wins."""
+    T = WTS(["s0", "s2"], ["s2"], [("s2", "s0", "0.5"), ("s0", "s0", 1), ("s2", "s2", 2)], {"s0": {"a"}})
+    with warnings.catch_warnings():
+        warnings.simplefilter("ignore")
+        run = find_accepting_run(T, parse_mitl("F(2,4) a"), horizon=3)
+    assert run.states == ("s2", "s2", "s0") and run.cost == Fraction(5, 2)
+
+
+def test_warnings_point_at_the_callers_line():
+    T = WTS(["a"], ["a"], [("a", "a", 1)])
+    with pytest.warns(UserWarning, match="label no state") as caught:
+        find_accepting_run(T, parse_mitl("F zz"))
+    assert caught[0].filename == __file__
+
+
+def test_bad_budgets_are_rejected():
+    T = WTS(["a"], ["a"], [("a", "a", 1)])
+    with pytest.raises(ValueError, match="max_states must be None or an int >= 0, got -1"):
+        find_accepting_run(T, parse_mitl("G true"), max_states=-1)
+    with pytest.raises(ValueError, match="timeout must be None or a number of seconds >= 0, got nan"):
+        find_accepting_run(T, parse_mitl("G true"), timeout=float("nan"))
+
+
 def test_exists_run_found_when_enumeration_finds_one():
     T = WTS(states=["a", "b"], initial=["a"], transitions=[("a", "b", 1), ("b", "a", 2), ("b", "b", 1)],
             labels={"b": {"p"}})

@@ -151,3 +151,12 @@ def test_trivial_subformulas_carry_no_clock():
     phi = parse_mitl("G(1,inf) (a | !a)")
     exact, explicit = _both(T, phi, None)
     assert explicit.cost == exact.cost == Fraction(1, 2) and exact.loop_start == 0
+
+
+def test_tba_locations_come_with_the_states_of_the_product_path():
+    """X[1.5,3) b on a 2-self-loop: the product lasso has two positions (the clock settles), the run one."""
+    T = WTS(states=["s0"], initial=["s0"], transitions=[("s0", "s0", 2)], labels={"s0": {"b"}})
+    result = search_accepting_run_tba(T, tba_from_mitl("X[1.5,3) b"))
+    assert result.run.states == ("s0",)
+    assert result.stats["product_path_states"] == ("s0", "s0")
+    assert len(result.stats["tba_locations"]) == 2

@@ -84,6 +84,10 @@ def test_satisfaction_monitor():
         (dict(states=["a"], initial=["a"], transitions=[("a", "c", 1)]), "target 'c'"),
         (dict(states=["a"], initial=["a"], transitions=[], labels={"z": {"p"}}), "'z'"),
         (dict(states=["a"], initial=["a"], transitions=[], labels={"a": "p"}), "string"),
+        (dict(states=["a"], initial="a", transitions=[]), "initial must be a list of states, got 'a'"),
+        (dict(states="a", initial=["a"], transitions=[]), "states must be a list of states, got 'a'"),
+        (dict(states=["a"], initial=["a"], transitions=[{"source": "a", "target": "a", "duration": 1, "foo": 2}]),
+         r"transitions\[0\]: unknown keys \['foo'\]"),
     ],
 )
 def test_wts_errors(kwargs, message):

@@ -6,6 +6,7 @@ import argparse
 import json
 import logging
 import sys
+import warnings
 from collections.abc import Callable, Sequence
 from pathlib import Path
 
@@ -73,7 +74,7 @@ def _cmd_plan(args: argparse.Namespace) -> int:
         result = search_accepting_run(wts, phi, horizon=args.horizon, max_states=args.max_states,
                                       timeout=args.timeout, progress=progress, method=args.method)  # fmt: skip
     stats = result.stats
-    summary = f"{stats['product_states']} product states, {stats['seconds']:.3f} s, {stats['method']} search"
+    summary = f"{stats['product_states']} product states, {stats['seconds']:.3f} s, {stats.get('method')} search"
     if result.run is None:
         print(f"infeasible: no run of {args.wtsfile} satisfies {phi} ({summary})")
         if "reason" in stats:
@@ -265,13 +266,19 @@ def main(argv: Sequence[str] | None = None) -> int:
 
     configure(quiet=args.quiet)
     func: Callable[[argparse.Namespace], int] = args.func
-    try:
-        return func(args)
-    except BrokenPipeError:  # output piped into a program that stopped reading (e.g. `| head`)
-        return 0
-    except (MitlplanError, ValueError, OSError) as exc:
-        print(f"mitlplan {args.command}: error: {exc}", file=sys.stderr)
-        return 2
+
+    def show_warning(message, category, filename, lineno, file=None, line=None) -> None:
+        print(f"mitlplan {args.command}: warning: {message}", file=sys.stderr)
+
+    with warnings.catch_warnings():  # the library's warnings as one line each, without source locations
+        warnings.showwarning = show_warning
+        try:
+            return func(args)
+        except BrokenPipeError:  # output piped into a program that stopped reading (e.g. `| head`)
+            return 0
+        except (MitlplanError, ValueError, OSError) as exc:
+            print(f"mitlplan {args.command}: error: {exc}", file=sys.stderr)
+            return 2
 
 
 if __name__ == "__main__":  # pragma: no cover

@@ -6,6 +6,26 @@ Every class subclasses a builtin so that callers can catch ``ValueError`` / ``Ru
 
 from __future__ import annotations
 
+import sys
+import warnings
+
+
+def warn_user(message: str, category: type[Warning] = UserWarning) -> None:
+    """Issue a warning attributed to the first caller outside mitlplan (the user's line, at any call depth).
+
+    Examples
+    --------
+    >>> with warnings.catch_warnings(record=True) as caught:
+    ...     warnings.simplefilter("always")
+    ...     warn_user("horizon too short")
+    >>> str(caught[0].message), caught[0].category.__name__
+    ('horizon too short', 'UserWarning')
+    """
+    frame, level = sys._getframe(1), 2
+    while frame is not None and frame.f_globals.get("__name__", "").partition(".")[0] == "mitlplan":
+        frame, level = frame.f_back, level + 1
+    warnings.warn(message, category, stacklevel=level)
+
 
 class MitlplanError(Exception):
     """Base class of every error raised on purpose by mitlplan.

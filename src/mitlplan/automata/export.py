@@ -35,7 +35,7 @@ from ..errors import AutomatonError
 from ..exact import common_denominator
 from ..wts.wts import WTS
 from .product import product_to_dot
-from .tba import TBA, ClockAtom, label_holds
+from .tba import IDENTIFIER, TBA, ClockAtom, label_holds
 
 __all__ = [
     "product_to_dot", "render_tba", "tba_to_dot", "tba_to_tck", "tba_to_uppaal", "wts_tba_to_tck",
@@ -85,6 +85,13 @@ def _class_text(c: frozenset[str]) -> str:
     return "{" + ",".join(sorted(c)) + "}"
 
 
+def _identifier(name: object) -> str:
+    """``name`` when it can be written unquoted in DOT and TChecker (an identifier), else an AutomatonError."""
+    if not isinstance(name, str) or not IDENTIFIER.match(name):
+        raise AutomatonError(f"name {name!r} is not an identifier [A-Za-z_][A-Za-z0-9_]*")
+    return name
+
+
 def _start_name(taken: Iterable[str]) -> str:
     taken = set(taken)
     name = "start"
@@ -116,7 +123,7 @@ def tba_to_dot(tba: TBA, *, name: str | None = None) -> str:
     >>> lines[0], lines[1], lines[10]
     ('digraph eventually_within {', '  label="F[1,2] green"; labelloc=t;', '  q0 -> q0 [label="c <= 2"];')
     """
-    lines = [f"digraph {name or tba.name} {{", "  rankdir=LR;", "  node [shape=circle];"]
+    lines = [f"digraph {_identifier(name or tba.name)} {{", "  rankdir=LR;", "  node [shape=circle];"]
     if tba.formula is not None:
         lines.insert(1, f'  label="{_dot(str(tba.formula))}"; labelloc=t;')
     for k, q in enumerate(tba.initial):
@@ -148,7 +155,7 @@ def _tck_header(name: str, scale: int, what: str, tba: TBA) -> list[str]:
     lines = [f"# {what}", f"# time unit: 1 = {scale} ticks (all constants below are in ticks)"]
     if tba.formula is not None:
         lines.append(f"# formula: {tba.formula}")
-    lines += [f"system:{name}", ""]
+    lines += [f"system:{_identifier(name)}", ""]
     return lines
 
 

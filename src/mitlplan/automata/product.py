@@ -38,10 +38,10 @@ from dataclasses import dataclass
 from fractions import Fraction
 from typing import Any
 
-from ..errors import WTSError
+from ..errors import WTSError, warn_user
 from ..exact import common_denominator, format_fraction
-from ..logic import ast
 from ..logic.words import TimedWord
+from ..wts.budget import check_budget
 from ..wts.search import (
     DEFAULT_MAX_STATES,
     Budget,
@@ -49,6 +49,7 @@ from ..wts.search import (
     SearchResult,
     TransitionSystem,
     WTSView,
+    _warn_short_horizon,
     build_run,
     finite_search,
     lasso_search,
@@ -395,26 +396,13 @@ def _setup(system, tba: TBA, horizon, durations) -> tuple[TransitionSystem, list
         durations = system.durations()
         missing = sorted(tba.atoms - system.atoms())
         if missing:
-            warnings.warn(f"atoms {missing} of the automaton label no state of the WTS (they are always false)",
-                          stacklevel=3)  # fmt: skip
+            warn_user(f"atoms {missing} of the automaton label no state of the WTS (they are always false)")
         if horizon is not None and tba.formula is not None:
             _warn_short_horizon(system, tba.formula, horizon)
         system = WTSView(system)
     elif durations is None:
         raise ValueError("an implicit transition system needs durations=... (every duration it can use)")
     return system, list(durations)
-
-
-def _warn_short_horizon(wts: WTS, phi: ast.Formula, horizon: int) -> None:
-    h = ast.horizon(phi)
-    longest = max(wts.durations(), default=Fraction(0))
-    if h is None or longest * horizon < h:
-        text = "unbounded" if h is None else format_fraction(h)
-        warnings.warn(
-            f"horizon of {horizon} transitions (at most {format_fraction(longest * horizon)} time units) may not "
-            f"cover the formula's time horizon ({text}); finite and infinite readings can differ",
-            stacklevel=4,
-        )
 
 
 def make_product(system, tba: TBA, *, durations=None, budget: Budget | None = None, caps: str = "clock"):
@@ -475,7 +463,10 @@ def search_accepting_run_tba(
     """Search ``system x tba`` for a time-optimal accepting run (same result shape and cost as the exact engine).
 
     ``status`` is ``"found"`` or ``"infeasible"``; ``stats`` has ``product_states``, ``product_edges``,
-    ``seconds``, ``scale`` and, when found, ``tba_locations`` (the TBA location at every position of the run).
+    ``seconds``, ``scale`` and, when found, ``tba_locations`` and ``product_path_states``: the TBA's location and
+    the system's state at every position of the product path the search found. For a lasso that is its prefix and
+    one loop; the returned run is that lasso written in its shortest form, and possibly cut to a cheaper lasso
+    (:func:`mitlplan.wts.search.build_run`), so the run can have fewer positions.
     Raises :class:`mitlplan.SearchBudgetExceeded` past ``max_states`` product states or ``timeout`` seconds.
 
     Parameters
@@ -519,6 +510,7 @@ def search_accepting_run_tba(
     ('found', ('s0', 's1'), ('q0', 'q1', 'q3'), '2')
     """
     system, durations = _setup(system, tba, horizon, durations)
+    check_budget(max_states, timeout)
     budget = Budget(max_states, timeout)
     constants = [a.constant for c in tba.constraints() for a in c.atoms()]
     scale = common_denominator(list(durations) + constants)
@@ -541,7 +533,8 @@ def search_accepting_run_tba(
         run = build_run(product.label, product.scale, path, None, None, tba.formula)
     stats = budget.stats(scale=scale, **extra)
     run = Run(**{**run.__dict__, "stats": stats})
-    stats = {**stats, "tba_locations": tuple(n[1] for n, _, _ in path)}
+    stats = {**stats, "tba_locations": tuple(n[1] for n, _, _ in path),
+             "product_path_states": tuple(n[0] for n, _, _ in path)}  # fmt: skip
     log.info("found a run of cost %s after %d product states", format_fraction(run.cost), stats["product_states"])
     return SearchResult("found", run, stats)
 

@@ -171,7 +171,7 @@ class TBA:
     atoms : iterable of str, optional
         ``AP``; by default the atoms the labels mention.
     name : str, optional
-        A name for printing and export.
+        A name for printing and export (an identifier).
     formula : Formula, optional
         The formula the automaton was built from, if any.
     descriptions : mapping, optional
@@ -214,6 +214,7 @@ class TBA:
     _active: dict = field(init=False, repr=False, compare=False)
 
     def __post_init__(self) -> None:
+        _names([self.name], "TBA")  # written as an identifier by the exports (DOT, TChecker, UPPAAL)
         locations = _names(self.locations, "location")
         if not locations:
             raise AutomatonError("a TBA needs at least one location")

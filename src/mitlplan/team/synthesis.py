@@ -43,6 +43,7 @@ from functools import lru_cache
 
 from ..automata.alternating import FormulaAutomaton
 from ..logic import ast
+from ..wts.budget import check_budget
 from ..wts.search import Budget, tick_scale
 
 Cell = Hashable
@@ -756,6 +757,7 @@ def synthesize_team(
     """
     if strategy not in STRATEGIES:
         raise ValueError(f"strategy must be one of {', '.join(STRATEGIES)}, got {strategy!r}")
+    check_budget(max_states, timeout)
     scale = tick_scale(formulas, [model.dt])
     automata = [FormulaAutomaton(phi, scale=scale) for phi in formulas]
     budget = Budget(max_states, timeout, progress)

@@ -5,10 +5,31 @@
 
 from __future__ import annotations
 
+import math
 import time
 from collections.abc import Callable
 
 from ..errors import SearchBudgetExceeded
+
+
+def check_budget(max_states: object, timeout: object) -> None:
+    """A ``ValueError`` naming the bad value unless ``max_states`` is ``None`` or an int ``>= 0`` and ``timeout``
+    is ``None`` or a number ``>= 0`` (the budgets of the public searches).
+
+    Examples
+    --------
+    >>> check_budget(10, 1.5)
+    >>> check_budget(-5, None)
+    Traceback (most recent call last):
+    ...
+    ValueError: max_states must be None or an int >= 0, got -5
+    """
+    if max_states is not None and (isinstance(max_states, bool) or not isinstance(max_states, int) or max_states < 0):
+        raise ValueError(f"max_states must be None or an int >= 0, got {max_states!r}")
+    if timeout is not None and (
+        isinstance(timeout, bool) or not isinstance(timeout, (int, float)) or not math.isfinite(timeout) or timeout < 0
+    ):
+        raise ValueError(f"timeout must be None or a number of seconds >= 0, got {timeout!r}")
 
 
 class Budget:

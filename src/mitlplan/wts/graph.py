@@ -332,13 +332,17 @@ def finite_search(
     [('a', 0, None), ('c', 5, 'y')]
     """
 
+    # an edge of weight w counts w * (horizon + 1) + 1: a path's sum orders it by weight, then by its number of
+    # edges (at most horizon), exactly
+    factor = horizon + 1
+
     def succ(node):
         inner, k = node
         if k >= horizon:
             return []
-        return [((nxt, k + 1), w, a) for nxt, w, a in successors(inner)]
+        return [((nxt, k + 1), w * factor + 1, a) for nxt, w, a in successors(inner)]
 
     for node, _d, parent in dijkstra([(n, 0) for n in initial], succ, budget):
         if final(node[0]):
-            return [(n[0], w, a) for n, w, a in _path(parent, node)]
+            return [(n[0], w // factor, a) for n, w, a in _path(parent, node)]
     return None

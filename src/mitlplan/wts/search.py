@@ -24,20 +24,19 @@ What is minimised (documented in docs/automata.md):
 from __future__ import annotations
 
 import logging
-import warnings
 from collections.abc import Callable, Hashable, Iterable
 from dataclasses import dataclass, field
 from fractions import Fraction
 from typing import Any, Protocol
 
 from ..automata.alternating import FormulaAutomaton
-from ..errors import SearchBudgetExceeded, WTSError
+from ..errors import SearchBudgetExceeded, WTSError, warn_user
 from ..exact import common_denominator, format_fraction
 from ..logic import ast
 from ..logic.semantics import holds
 from ..logic.simplify import evaluate_propositional
 from ..logic.words import TimedWord
-from .budget import Budget
+from .budget import Budget, check_budget
 from .cheapest import cheapest_lasso, enumerable
 from .deadlines import missed_deadline, recurrent_goals
 from .dense import build_dense_product, dense_lasso_search
@@ -628,6 +627,7 @@ def search_accepting_run(
         raise ValueError("an implicit transition system needs durations=... (every duration it can use)")
     if method == "dense" and (wts is None or horizon is not None):
         raise ValueError("method='dense' needs an explicit WTS and horizon=None (lassos)")
+    check_budget(max_states, timeout)
     budget = Budget(max_states, timeout, progress)
     scale = tick_scale([phi], durations or ())
     if wts is not None:
@@ -655,7 +655,7 @@ def search_accepting_run(
             horizon,
         )
         if path is None:
-            return SearchResult("infeasible", None, budget.stats(scale=scale))
+            return SearchResult("infeasible", None, budget.stats(scale=scale, method="on-the-fly"))
         run = build_run(product.label, scale, path, None, None, phi)
     stats = budget.stats(scale=scale, method="on-the-fly" if horizon is not None else used, **extra)
     run = Run(**{**run.__dict__, "stats": stats})
@@ -769,8 +769,7 @@ def find_accepting_run(
 def _warn_unused_atoms(wts: WTS, phi: ast.Formula) -> None:
     missing = sorted(ast.atoms(phi) - wts.atoms())
     if missing:
-        warnings.warn(f"atoms {missing} of the formula label no state of the WTS (they are always false)",
-                      stacklevel=3)  # fmt: skip
+        warn_user(f"atoms {missing} of the formula label no state of the WTS (they are always false)")
 
 
 def _warn_short_horizon(wts: WTS, phi: ast.Formula, horizon: int) -> None:
@@ -778,8 +777,7 @@ def _warn_short_horizon(wts: WTS, phi: ast.Formula, horizon: int) -> None:
     longest = max(wts.durations(), default=Fraction(0))
     if h is None or longest * horizon < h:
         text = "unbounded" if h is None else format_fraction(h)
-        warnings.warn(
+        warn_user(
             f"horizon of {horizon} transitions (at most {format_fraction(longest * horizon)} time units) may not "
-            f"cover the formula's time horizon ({text}); finite and infinite readings can differ",
-            stacklevel=3,
+            f"cover the formula's time horizon ({text}); finite and infinite readings can differ"
         )

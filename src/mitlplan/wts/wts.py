@@ -7,7 +7,7 @@ PAPER-NOTES item 7). Its timed word is ``(L(r(0)), tau(0)) (L(r(1)), tau(1)) ...
 
 from __future__ import annotations
 
-from collections.abc import Hashable, Mapping, Sequence
+from collections.abc import Hashable, Iterable, Mapping, Sequence
 from dataclasses import dataclass, field
 from fractions import Fraction
 from typing import Any
@@ -53,6 +53,9 @@ def _read_transition(item: object, index: int) -> Transition:
     if isinstance(item, Transition):
         return item
     if isinstance(item, Mapping):
+        unknown = sorted(map(str, set(item) - {"source", "action", "target", "duration"}))
+        if unknown:
+            raise WTSError(f"transitions[{index}]: unknown keys {unknown}; expected source, action, target, duration")
         try:
             return _read_transition(
                 (item["source"], item.get("action"), item["target"], item["duration"]), index
@@ -119,6 +122,10 @@ class WTS:
     _durations: frozenset = field(init=False, repr=False, compare=False)
 
     def __post_init__(self) -> None:
+        for key in ("states", "initial"):
+            value = getattr(self, key)
+            if isinstance(value, (str, bytes, Mapping)) or not isinstance(value, Iterable):
+                raise WTSError(f"{key} must be a list of states, got {value!r}")
         states = tuple(self.states)
         if not states:
             raise WTSError("a WTS needs at least one state")
