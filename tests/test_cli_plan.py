@@ -46,6 +46,13 @@ def test_plan_infeasible_finite_horizon_and_warnings_are_one_line_each(tmp_path,
     assert "zz" in lines[0] and "horizon of 1 transitions" in lines[1] and ".py" not in err
 
 
+def test_plan_json_keeps_integer_states(tmp_path):
+    wts, out = tmp_path / "w.yaml", tmp_path / "run.json"
+    wts.write_text("states: [0, 1]\ninitial: [0]\ntransitions: [[0, 1, 1], [1, 0, 1]]\nlabels: {1: [a]}\n")
+    assert main(["plan", str(wts), "G F a", "--json", str(out)]) == 0
+    assert json.loads(out.read_text())["states"] == [0, 1]
+
+
 def test_plan_rejects_negative_budgets(capsys):
     assert main(["plan", "examples/paper_wts.yaml", "F green", "--max-states", "-5"]) == 2
     assert "max_states must be None or an int >= 0, got -5" in capsys.readouterr().err

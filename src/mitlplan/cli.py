@@ -95,7 +95,7 @@ def run_to_json(result) -> dict:
     if run is not None:
         out.update(
             formula=str(run.formula),
-            states=[str(s) for s in run.states],
+            states=[s if isinstance(s, (str, int)) and not isinstance(s, bool) else str(s) for s in run.states],
             times=[format_fraction(t) for t in run.times],
             labels=[sorted(run.word.labels_at(k)) for k in range(len(run.states))],
             loop_start=run.loop_start,
