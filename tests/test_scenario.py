@@ -113,6 +113,46 @@ def test_other_field_errors_name_their_path(base):
         assert f"  {path}" in text
 
 
+@pytest.mark.parametrize(
+    "path, value, message",
+    [
+        (("abstraction", "dt"), True, r"abstraction\.dt: dt must be a number or an exact text"),
+        (("abstraction", "dt"), [1, 2], r"abstraction\.dt: dt must be a number or an exact text"),
+        (("horizon",), True, r"horizon: expected a whole number, got True"),
+        (("v_max",), "10", r"v_max: expected a number, got '10'"),
+        (("v_max",), float("inf"), r"v_max: Input should be a finite number"),
+        (("abstraction", "lam"), "0.5", r"abstraction\.lam: expected a number"),
+        (("workspace",), 5, r"workspace: workspace must be a box"),
+        (("abstraction", "cell_size"), [1, 1, 1], r"cell_size must be one number or one per axis \(2\)"),
+    ],
+)
+def test_each_bad_value_gets_one_error_naming_its_path(base, path, value, message):
+    target = base
+    for key in path[:-1]:
+        target = target[key]
+    target[path[-1]] = value
+    with pytest.raises(ScenarioError, match=message) as info:
+        _problem(base)
+    assert str(info.value).count("\n  ") <= 1  # one error line, not one per member of a type union
+
+
+def test_start_of_the_wrong_dimension(base):
+    base["agents"][1]["start"] = [1, 1, 1]
+    with pytest.raises(ScenarioError, match=r"agents\.r2\.start: \[1, 1, 1\] has 3 coordinates; the workspace has 2"):
+        _problem(base)
+
+
+def test_three_dimensional_boxes(base):
+    """A workspace box and region boxes in 3-D (docs/scenarios.md: boxes in any dimension)."""
+    base["workspace"] = [[0, 4], [0, 1], [0, 1]]
+    base["regions"] = [{"name": "goal", "box": [[3, 4], [0, 1], [0, 1]], "services": ["a"]}]
+    base["agents"] = [{"name": "r1", "start": [0.5, 0.5, 0.5], "services": ["a"], "formula": "F[0,0.6] a"},
+                      {"name": "r2", "start": [1.5, 0.5, 0.5], "services": ["a"], "formula": "F[0,0.6] a"}]
+    base["horizon"] = 3
+    problem = _problem(base)
+    assert problem.system.dim == 3 and problem.decomposition.n_cells == 4
+
+
 def test_not_a_mapping_and_missing_file(tmp_path):
     with pytest.raises(ScenarioError, match="must be a mapping"):
         parse_scenario([1, 2])

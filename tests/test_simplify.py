@@ -58,6 +58,7 @@ def test_simplify_is_idempotent(phi, word):
         ("a -> (b | !b)", "true"),
         ("(a <-> a) -> F b", "F b"),
         ("F[1,2] a & G b", "F[1,2] a & G b"),
+        ("!a & (a & WX[0,0] true)", "false"),  # trivial only once its child is simplified: a second pass
     ],
 )
 def test_rules(text, expected):

@@ -91,7 +91,50 @@ def test_infeasible_names_agent_and_earliest_time():
         assert plan.status == "infeasible"
         assert not plan.verified
         assert "agent r2: cells offering 'b' are reachable first at 0.4" in plan.message
+        assert "agent r2: cannot meet F[0,0.2] b even alone" in plan.message
+        assert "agent r1: can meet F[0.2,1.2] a alone" in plan.message
         assert plan.to_json()["status"] == "infeasible"
+
+
+def test_infeasible_lasso_names_each_agent():
+    """Infinite runs: each agent's formula can be met alone, so the message says the conflict is joint; an agent
+    whose recurrent goal is unreachable is named."""
+    data = _data("two_agents")
+    data["horizon"] = None
+    data["agents"][0]["formula"], data["agents"][1]["formula"] = "G F a", "G F[0,0.2] b"
+    plan = synthesize(parse_scenario(data).problem(), timeout=30)
+    assert plan.status == "infeasible" and "the conflict is between their runs" in plan.message
+    assert "agent r2: can meet G F[0,0.2] b alone" in plan.message
+    data["agents"][1]["formula"] = "G F b & G !b"
+    plan = synthesize(parse_scenario(data).problem(), timeout=30)
+    assert plan.status == "infeasible" and "agent r2: cannot meet" in plan.message
+
+
+def test_horizon_zero_writes_one_sample_per_agent(tmp_path):
+    """No step at all: the formula is judged at the start; trajectories keep one time grid (t, x and v of length 1)."""
+    data = _data("two_agents")
+    data["horizon"] = 0
+    data["agents"][0]["formula"], data["agents"][1]["formula"] = "!a", "true"
+    path = tmp_path / "h0.yaml"
+    path.write_text(yaml.safe_dump(data), encoding="utf-8")
+    assert main(["solve", str(path), "--out", str(tmp_path / "out")]) == 0
+    agent = json.loads((tmp_path / "out" / "plan.json").read_text())["agents"][0]
+    trajectory = agent["trajectory"]
+    assert len(trajectory["t"]) == len(trajectory["x"]) == len(trajectory["v"]) == 1 == len(agent["samples"])
+    assert len((tmp_path / "out" / "trajectories.csv").read_text().splitlines()) == 3
+
+
+def test_solve_into_a_used_folder_leaves_no_stale_outputs(tmp_path):
+    out = tmp_path / "out"
+    assert main(["solve", str(EXAMPLES / "two_agents.yaml"), "--out", str(out), "--figures"]) == 0
+    assert (out / "trajectories.csv").exists() and (out / "report.html").exists() and (out / "plan.png").exists()
+    (out / "notes.txt").write_text("mine", encoding="utf-8")
+    data = _data("two_agents")
+    data["agents"][1]["formula"] = "F[0,0.2] b"
+    bad = tmp_path / "infeasible.yaml"
+    bad.write_text(yaml.safe_dump(data), encoding="utf-8")
+    assert main(["solve", str(bad), "--out", str(out)]) == 1
+    assert sorted(p.name for p in out.iterdir()) == ["notes.txt", "plan.json"]
 
 
 def test_infinite_horizon_lasso():

@@ -119,7 +119,22 @@ def _write_outputs(plan, out: str, *, figures: bool, title: str | None = None) -
         from .viz.report import write_figures
 
         written += [str(p) for p in write_figures(plan, folder, title=title)]
+    _remove_stale_outputs(folder, {Path(p).name for p in written})
     return written
+
+
+def _remove_stale_outputs(folder: Path, written: set[str]) -> None:
+    """Remove what an earlier ``solve`` into ``folder`` wrote and this one did not (no stale trajectories or figures
+    beside a new plan.json). Only the names ``solve`` writes are touched."""
+    candidates = {"trajectories.csv", "animation.gif", "report.html"} - written
+    if any(folder.glob("*.png")) or any(folder.glob("*.svg")):
+        from .viz.report import FIGURES
+
+        candidates |= {f"{kind}.{ext}" for kind, _h, _c in FIGURES for ext in ("png", "svg")} - written
+    for name in sorted(candidates):
+        if (folder / name).is_file():
+            (folder / name).unlink()
+            log.info("removed %s (left by an earlier run)", folder / name)
 
 
 def _solve(scenario, args) -> int:

@@ -183,7 +183,13 @@ def _grid(lo: np.ndarray, hi: np.ndarray, dmax: float | None, cell_size: object)
     dim = lo.shape[0]
     span = hi - lo
     if cell_size is not None:
-        cs = np.broadcast_to(np.asarray(cell_size, dtype=float), (dim,)).copy()
+        try:
+            sizes = np.asarray(cell_size, dtype=float)
+        except (TypeError, ValueError):
+            raise GeometryError(f"cell_size must be a number or one number per axis, got {cell_size!r}") from None
+        if sizes.ndim > 1 or sizes.size not in (1, dim):
+            raise GeometryError(f"cell_size must be one number or one per axis ({dim}), got {cell_size!r}")
+        cs = np.broadcast_to(sizes.reshape(-1) if sizes.ndim else sizes, (dim,)).copy()
         if np.any(~np.isfinite(cs)) or np.any(cs <= 0):
             raise GeometryError(f"cell_size must be > 0, got {cell_size!r}")
         n = np.maximum(np.ceil(span / cs - 1e-9), 1).astype(np.int64)

@@ -411,7 +411,7 @@ def _result(system: CoupledSystem, decomposition: Decomposition, plan: np.ndarra
     return SimulationResult(
         t=np.concatenate(ts) if ts else np.array([0.0]),
         x=np.concatenate(xs) if xs else samples_arr[:1].copy(),
-        v=np.concatenate(vs) if vs else np.zeros((0, system.n_agents, system.dim)),
+        v=np.concatenate(vs) if vs else np.zeros((1, system.n_agents, system.dim)),  # no step: no input applied
         step=np.concatenate([np.full(len(tk), k) for k, tk in enumerate(ts)]) if ts else np.zeros(1, dtype=np.int64),
         sample_times=tuple(k * h for k in range(n_steps + 1)),
         samples=samples_arr, planned_cells=plan, sample_cells=sample_cells, landed=sample_cells == plan,

@@ -10,12 +10,28 @@ from pathlib import Path
 from typing import Annotated, Any, Literal
 
 import yaml
-from pydantic import BaseModel, ConfigDict, Field, ValidationError, field_validator, model_validator
+from pydantic import BaseModel, BeforeValidator, ConfigDict, Field, ValidationError, field_validator, model_validator
 
 from ..errors import MitlplanError, ScenarioError
 from ..exact import to_fraction
 
-Number = int | float
+
+def _number(value: object) -> object:
+    """Numbers only: YAML's ``true`` or ``"10"`` is not read as a number."""
+    if isinstance(value, bool) or not isinstance(value, int | float):
+        raise ValueError(f"expected a number, got {value!r}")
+    return value
+
+
+def _count(value: object) -> object:
+    if isinstance(value, bool) or not isinstance(value, int):
+        raise ValueError(f"expected a whole number, got {value!r}")
+    return value
+
+
+Number = Annotated[int | float, BeforeValidator(_number)]
+Real = Annotated[float, BeforeValidator(_number)]
+Count = Annotated[int, BeforeValidator(_count)]
 Point = list[Number]
 Interval1D = Annotated[list[Number], Field(min_length=2, max_length=2)]
 
@@ -90,18 +106,20 @@ class AbstractionSpec(_Strict):
     ...     print("give 'cell_size'" in str(exc))
     True
     """
-    lam: float = Field(ge=0, lt=1, description="share of v_max left for the free part of the transition law")
+    lam: Real = Field(ge=0, lt=1, description="share of v_max left for the free part of the transition law")
     dt: Number | str
     cell_size: Number | list[Number] | None = None
     dmax: Number | None = None
     mode: Literal["certified", "practical"] = "practical"
-    R: Number | None = None
+    R: Number | None = Field(default=None, gt=0, allow_inf_nan=False)
     bound: Literal["theorem1", "edge_laplacian"] = "theorem1"
     transitions: Literal["paper", "flow"] = "paper"
 
-    @field_validator("dt")
+    @field_validator("dt", mode="before")
     @classmethod
     def _exact_dt(cls, value):
+        if isinstance(value, bool) or not isinstance(value, int | float | str):
+            raise ValueError(f"dt must be a number or an exact text such as \"1/10\", got {value!r}")
         try:
             dt = to_fraction(value, what="dt", allow_negative=True)
         except MitlplanError as exc:
@@ -129,10 +147,10 @@ class SynthesisSpec(_Strict):
 'realisation': 'auto'}
     """
     strategy: Literal["auto", "paper", "best_response", "prioritized", "centralized"] = "auto"
-    max_states: int | None = Field(default=2_000_000, gt=0)
-    timeout: float | None = Field(default=None, gt=0)
-    runs_per_agent: int = Field(default=20, gt=0)
-    max_combinations: int = Field(default=2000, gt=0)
+    max_states: Count | None = Field(default=2_000_000, gt=0)
+    timeout: Real | None = Field(default=None, gt=0)
+    runs_per_agent: Count = Field(default=20, gt=0)
+    max_combinations: Count = Field(default=2000, gt=0)
     realisation: Literal["auto", "law", "optimal"] = "auto"
 
 
@@ -157,10 +175,18 @@ class ScenarioSpec(_Strict):
     regions: list[RegionSpec] = Field(default_factory=list)
     agents: list[AgentSpec] = Field(min_length=1)
     edges: list[Annotated[list[str], Field(min_length=2, max_length=2)]] = Field(default_factory=list)
-    v_max: float = Field(gt=0)
+    v_max: Real = Field(gt=0, allow_inf_nan=False)
     abstraction: AbstractionSpec
-    horizon: int | None = Field(default=None, ge=0)
+    horizon: Count | None = Field(default=None, ge=0)
     synthesis: SynthesisSpec = Field(default_factory=SynthesisSpec)
+
+    @field_validator("workspace", mode="before")
+    @classmethod
+    def _one_workspace_form(cls, value):
+        if isinstance(value, dict) and set(value) == {"polygon"} or isinstance(value, list):
+            return value
+        raise ValueError(f"workspace must be a box [[xmin, xmax], [ymin, ymax], ...] or {{polygon: [[x, y], ...]}}, "
+                         f"got {value!r}")  # fmt: skip
 
     @model_validator(mode="after")
     def _names(self):
@@ -271,7 +297,7 @@ class Scenario:
         ...     print(str(exc).splitlines()[0][:50])
         bad.yaml: agents.a.formula: unexpected end of form
         """
-        from ..abstraction.decomposition import Region, decompose
+        from ..abstraction.decomposition import Box, Region, decompose
         from ..dynamics.coupled import CoupledSystem
         from ..logic.parser import parse_mitl
         from ..team.plan import AgentTask, Problem
@@ -280,16 +306,20 @@ class Scenario:
         names = [a.name for a in spec.agents]
         where = "workspace"
         try:
-            workspace: Any = spec.workspace if isinstance(spec.workspace, list) else spec.workspace["polygon"]
+            workspace: Any = Box(spec.workspace) if isinstance(spec.workspace, list) else spec.workspace["polygon"]
             regions = []
             for k, r in enumerate(spec.regions):
                 where = f"regions[{k}]"
-                regions.append(Region(r.box if r.box is not None else r.polygon, r.services, name=r.name))
+                regions.append(Region(Box(r.box) if r.box is not None else r.polygon, r.services, name=r.name))
             where = "abstraction"
             ab = spec.abstraction
             dec = decompose(workspace, regions, dmax=ab.dmax, cell_size=ab.cell_size, progress=progress)
+            dim = len(spec.workspace) if isinstance(spec.workspace, list) else 2
+            for a in spec.agents:
+                where = f"agents.{a.name}.start"
+                if len(a.start) != dim:
+                    raise ValueError(f"{list(a.start)} has {len(a.start)} coordinates; the workspace has {dim} axes")
             where = "edges"
-            dim = len(spec.agents[0].start)
             system = CoupledSystem(len(names), [tuple(e) for e in spec.edges], spec.v_max, dim=dim, names=names)
             tasks = []
             for a in spec.agents:

@@ -55,7 +55,12 @@ def simplify(phi: ast.Formula) -> ast.Formula:
     """
     if not isinstance(phi, ast.Formula):
         raise TypeError(f"not a formula: {phi!r}")
-    return _simplify(phi)
+    # one pass simplifies the children before their parent is rebuilt, so a parent that only becomes trivial
+    # then (``!a & (a & WX[0,0] true)`` becomes ``!a & a``) needs another pass; every pass keeps or shrinks it
+    out = _simplify(phi)
+    while (again := _simplify(out)) != out:
+        out = again
+    return out
 
 
 @lru_cache(maxsize=4096)

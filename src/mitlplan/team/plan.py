@@ -14,6 +14,7 @@ from __future__ import annotations
 
 import logging
 import time
+from collections import Counter
 from collections.abc import Sequence
 from dataclasses import dataclass
 from fractions import Fraction
@@ -158,6 +159,8 @@ class Problem:
         object.__setattr__(self, "dt", to_fraction(self.dt, what="dt"))
         if self.dt <= 0:
             raise ScenarioError(f"dt must be > 0, got {format_fraction(self.dt)}")
+        if isinstance(self.lam, bool) or not isinstance(self.lam, int | float) or not 0 <= self.lam < 1:
+            raise ScenarioError(f"lam must be a number in [0, 1) (the free share of v_max), got {self.lam!r}")
         if self.mode not in MODES:
             raise ScenarioError(f"mode must be one of {', '.join(MODES)}, got {self.mode!r}")
         if self.transitions not in TRANSITIONS:
@@ -650,18 +653,101 @@ def _realise(problem: Problem, run: JointRun, cells_seq, x0, realisation, simula
     return law, [f"the optimal inputs (mitlplan.control.optimal) {why} as well"]
 
 
+_EXPLAIN_STATES = 200_000  # product states per agent for the "can it meet its formula alone?" check
+
+
+class _AgentAlone:
+    """Agent ``i``'s abstraction with its neighbours anywhere in ``places`` (a transition system for lassos)."""
+
+    def __init__(self, model: TeamModel, i: int, places: list[frozenset]) -> None:
+        self.model, self.i = model, i
+        self.specs = tuple(places[j] for j in model.neighbors[i])
+
+    def initial_states(self):
+        return (self.model.initial[self.i],)
+
+    def label(self, cell) -> frozenset:
+        return self.model.label(self.i, cell)
+
+    def successors(self, cell) -> list:
+        return [(t, self.model.dt, None) for t in sorted(self.model.post(self.i, cell, self.specs), key=repr)]
+
+
+def _ever_reachable(model: TeamModel, max_steps: int = 10_000) -> list[list[frozenset]]:
+    """Per agent, the cells reachable within ``k`` steps for ``k = 0, 1, ...`` until no set grows (neighbours
+    anywhere they can be by then, as in :func:`~mitlplan.team.synthesis.reachable_cells`)."""
+    reach = [[frozenset({model.initial[i]})] for i in range(model.n_agents)]
+    for k in range(max_steps):
+        grown = False
+        for i in range(model.n_agents):
+            specs = tuple(reach[j][k] for j in model.neighbors[i])
+            cells = set(reach[i][k])
+            for cell in reach[i][k]:
+                cells |= model.post(i, cell, specs)
+            grown |= len(cells) > len(reach[i][k])
+            reach[i].append(frozenset(cells))
+        if not grown:
+            break
+    return reach
+
+
+def _positive_atoms(phi: ast.Formula) -> list[str]:
+    """The atoms that occur un-negated in ``phi``'s negation normal form (the services it asks for)."""
+    nodes = list(ast.nnf(phi).walk())
+    occurrences = Counter(n.name for n in nodes if isinstance(n, ast.Atom))
+    occurrences.subtract(n.arg.name for n in nodes if isinstance(n, ast.Not) and isinstance(n.arg, ast.Atom))
+    return sorted(name for name, count in occurrences.items() if count > 0)
+
+
 def _explain_infeasible(problem: Problem, model: TeamModel, reach: list | None = None) -> str:
-    """Which agents cannot meet their specification, and when their goal cells first become reachable."""
-    if problem.horizon is None:
-        return "no jointly consistent infinite run satisfies all formulas (the centralized product was exhausted)"
-    if reach is None:
-        reach = reachable_cells(model, problem.horizon)
-    lines = []
+    """Which agents cannot meet their specification even alone, and when their goal cells first become reachable.
+
+    Each agent is searched alone in its abstraction with its neighbours anywhere they can be (over-approximated
+    ``Post_i``, the paper's step 1): when that finds no run, the agent's formula cannot be met in any joint run.
+    The times are the first steps at which a cell offering each service the formula asks for is reachable at all.
+    """
+    from ..automata.alternating import FormulaAutomaton
+    from ..wts.search import Budget, search_accepting_run, tick_scale
+    from .synthesis import plan_agent
+
+    finite = problem.horizon is not None
+    if finite:
+        steps = reach if reach is not None else reachable_cells(model, problem.horizon)
+    else:
+        steps = _ever_reachable(model)
+    scale = tick_scale([a.formula for a in problem.agents], [model.dt])
+    lines, alone_ok = [], 0
     for i, a in enumerate(problem.agents):
-        goals = ast.atoms(a.formula)
-        for atom in sorted(goals):
-            first = next((k for k, cells in enumerate(reach[i]) if any(atom in model.label(i, c) for c in cells)),
+        try:
+            if finite:
+                automaton = FormulaAutomaton(a.formula, scale=scale)
+                alone = bool(plan_agent(model, i, automaton, horizon=problem.horizon, reach=steps,
+                                        budget=Budget(_EXPLAIN_STATES, None)))  # fmt: skip
+            else:
+                places = [agent[-1] for agent in steps]
+                alone = search_accepting_run(_AgentAlone(model, i, places), a.formula, durations=[model.dt],
+                                             max_states=_EXPLAIN_STATES).run is not None  # fmt: skip
+        except SearchBudgetExceeded:
+            alone = None
+        if alone is None:
+            lines.append(f"agent {a.name}: undecided within {_EXPLAIN_STATES} product states whether it can meet "
+                         f"{a.formula} alone")  # fmt: skip
+        elif alone:
+            alone_ok += 1
+            lines.append(f"agent {a.name}: can meet {a.formula} alone (its neighbours anywhere they can be)")
+        else:
+            lines.append(f"agent {a.name}: cannot meet {a.formula} even alone, wherever its neighbours are")
+        for atom in _positive_atoms(a.formula):
+            first = next((k for k, cells in enumerate(steps[i]) if any(atom in model.label(i, c) for c in cells)),
                          None)  # fmt: skip
-            when = "never within the horizon" if first is None else f"first at {format_fraction(first * problem.dt)}"
+            if first is None:
+                when = "never within the horizon" if finite else "never"
+            else:
+                when = f"first at {format_fraction(first * problem.dt)} at the earliest"
             lines.append(f"agent {a.name}: cells offering {atom!r} are reachable {when} (formula {a.formula})")
-    return "infeasible: no consistent joint run satisfies every formula.\n" + "\n".join(lines)
+    head = ("infeasible: no consistent joint run satisfies every formula." if finite else
+            "infeasible: no jointly consistent infinite run satisfies every formula (the centralized product was "
+            "exhausted).")  # fmt: skip
+    if alone_ok == len(problem.agents):
+        head += " Each agent can meet its formula alone: the conflict is between their runs."
+    return head + "\n" + "\n".join(lines)

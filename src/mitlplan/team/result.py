@@ -331,14 +331,18 @@ def met_time(phi: ast.Formula, word: TimedWord) -> Fraction | None:
     """The earliest sample time ``t_k`` at which the prefix up to ``k`` already satisfies ``phi`` for good.
 
     That is the smallest ``k`` such that the finite word of positions ``0..k`` and every longer prefix of ``word``
-    satisfy ``phi``; ``None`` if the whole word does not.
+    satisfy ``phi``; ``None`` if there is no such ``k``. For a lasso there are infinitely many prefixes: they are
+    judged by the formula's automaton (:class:`mitlplan.automata.alternating.FormulaAutomaton`, whose finite-word
+    acceptance is that of the finite semantics), run on all its configurations at once along the word. The set
+    of configurations after position ``i`` depends only on the set before it and on ``i``'s place in the loop,
+    so once that pair repeats the verdicts repeat too, and the verdicts up to the repetition decide.
 
     Parameters
     ----------
     phi : Formula
         The formula.
     word : TimedWord
-        The sampled word (for a lasso, its canonical positions are used).
+        The sampled word, finite or a lasso.
 
     Returns
     -------
@@ -351,13 +355,50 @@ def met_time(phi: ast.Formula, word: TimedWord) -> Fraction | None:
     >>> w = TimedWord.finite([(set(), 0), ({"goal"}, "0.6"), (set(), "1.2")])
     >>> str(met_time(parse_mitl("F[0.5,1.7] goal"), w)), met_time(parse_mitl("G goal"), w)
     ('3/5', None)
+    >>> patrol = TimedWord.lasso(prefix=[(set(), 0)], loop=[({"a"}, 1), (set(), 2)], period=2)
+    >>> str(met_time(parse_mitl("F[0,1] a"), patrol)), met_time(parse_mitl("G F a"), patrol)
+    ('1', None)
     """
-    n = word.length if word.is_finite else word.canonical_length
-    letters = word.letters(n)
-    ok = [holds(phi, TimedWord.finite(letters[: k + 1])) for k in range(n)]
+    if word.is_finite:
+        n = word.length
+        letters = word.letters(n)
+        ok = [holds(phi, TimedWord.finite(letters[: k + 1])) for k in range(n)]
+    else:
+        ok = _lasso_prefix_verdicts(phi, word)
+        letters = word.letters(len(ok))
     if not ok[-1]:
         return None
-    k = n - 1
+    k = len(ok) - 1
     while k > 0 and ok[k - 1]:
         k -= 1
     return letters[k][1]
+
+
+def _lasso_prefix_verdicts(phi: ast.Formula, word: TimedWord) -> list[bool]:
+    """Whether each prefix ``0..i`` satisfies ``phi``, for ``i`` up to the end of the first repeated cycle of the
+    automaton's configuration sets, ending with one whole cycle (so the last verdict is False if some verdict
+    in the cycle is; then no prefix satisfies ``phi`` for good)."""
+    from ..automata.alternating import FormulaAutomaton
+    from ..wts.search import tick_scale
+
+    p, loop_len = len(word.prefix), len(word.loop)
+    times = [t for _labels, t in (*word.prefix, *word.loop)] + [word.period]
+    scale = tick_scale([phi], times)
+    automaton = FormulaAutomaton(phi, scale=scale)
+    configs = frozenset(automaton.initial(word.labels_at(0)))
+    verdicts = [any(map(automaton.is_final, configs))]
+    seen: dict = {}
+    i = 0
+    while True:
+        if i > p:
+            key = (configs, (i - p) % loop_len)
+            if key in seen:
+                first = seen[key]
+                cycle = verdicts[first:]
+                return verdicts if all(cycle) else verdicts + [False]
+            seen[key] = i
+        i += 1
+        delay = int((word.time_at(i) - word.time_at(i - 1)) * scale)
+        labels = word.labels_at(i)
+        configs = frozenset(c for q in configs for c in automaton.successors(q, delay, labels))
+        verdicts.append(any(map(automaton.is_final, configs)))
