@@ -682,8 +682,11 @@ def _ever_reachable(model: TeamModel, max_steps: int = 10_000) -> list[list[froz
         for i in range(model.n_agents):
             specs = tuple(reach[j][k] for j in model.neighbors[i])
             cells = set(reach[i][k])
-            for cell in reach[i][k]:
-                cells |= model.post(i, cell, specs)
+            if model.post_union is not None:
+                cells |= model.post_union(i, reach[i][k], specs)
+            else:
+                for cell in reach[i][k]:
+                    cells |= model.post(i, cell, specs)
             grown |= len(cells) > len(reach[i][k])
             reach[i].append(frozenset(cells))
         if not grown:
