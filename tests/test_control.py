@@ -116,3 +116,19 @@ def test_simulate_errors():
         simulate(SYS, DEC, [(c, c, c)], x0, lam=LAM, dt=DT, saturate=True)
     res = simulate(SYS, DEC, [(c, c, c)], x0, lam=LAM, dt=DT)
     assert res.ok and res.samples.shape == (1, 3, 2)
+
+
+def test_a_path_that_cuts_a_corner_of_the_workspace_fails():
+    """Only the samples at k dt are planned; the closed loop in between must stay in the workspace too: the
+    straight step from (2.5, 0.5) to (0.5, 2.5) crosses the square missing from this L-shaped workspace."""
+    from shapely.geometry import Polygon
+
+    dec = decompose(Polygon([(0, 0), (3, 0), (3, 1), (1, 1), (1, 3), (0, 3)]), cell_size=1)
+    a, b, c = (dec.cell_at(p) for p in ((2.5, 0.5), (0.5, 2.5), (0.5, 0.5)))
+    system = CoupledSystem(2, [(0, 1)], v_max=100)
+    res = simulate(system, dec, [(a, c), (b, c)], [[2.5, 0.5], [0.5, 0.5]], lam=0.5, dt=1)
+    assert res.landed_ok and res.inputs_ok and not res.ok
+    assert [(k, i) for k, i, _t in res.exits] == [(0, 0)]
+    assert res.failures(["x", "y"]) == [f"step 0: agent x leaves the workspace (near t = {res.exits[0][2]:.4g})"]
+    res = simulate(system, dec, [(a, c), (c, c)], [[2.5, 0.5], [0.5, 0.5]], lam=0.5, dt=1)
+    assert res.ok and res.exits == ()

@@ -11,14 +11,15 @@ in the inputs:
 
 The linear program (sparse: the positions at the ends of the sub-steps are variables, tied by the equalities above)
 ``min rho`` subject to ``x_i(k dt)`` in (a convex part of) the planned cell ``joint_cells[k][i]``,
-shrunk by ``margin``, for every ``k >= 1``, and ``v_i`` in the regular polygon with ``sides`` vertices inscribed in
+shrunk by ``margin``, for every ``k >= 1``, every position at a sub-step end in the workspace's bounding box
+(shrunk likewise), and ``v_i`` in the regular polygon with ``sides`` vertices inscribed in
 the disk of radius ``rho v_max`` (a cube of half-width ``rho v_max / sqrt(dim)`` above two dimensions), solved with
 HiGHS (:func:`scipy.optimize.linprog`), gives inputs with ``|v_i| <= rho v_max``. For a lasso the state at the end of
 the run must equal the state at the loop start, so the loop's inputs repeat forever.
 
 Nothing from the program is trusted: the inputs are applied to the dynamics again (matrix exponentials, exact up to
-floating point), the positions at every ``k dt`` are located in the decomposition and ``|v_i|`` is measured, exactly as
-for the transition law; the result is an ordinary :class:`~mitlplan.control.simulate.SimulationResult` with
+floating point), the positions at every ``k dt`` are located in the decomposition, ``|v_i|`` is measured and the path
+is checked to stay in the workspace, exactly as for the transition law; the result is an ordinary :class:`~mitlplan.control.simulate.SimulationResult` with
 ``method == "optimal"`` and no laws. It is an open-loop input sequence for the nominal model, not a feedback law.
 """
 
@@ -268,6 +269,13 @@ def _solve(A, B, x0, plan, decomposition, v_max, m, sides, margin, loop_start) -
     cost = np.zeros(nv)
     cost[rho] = 1.0
     bounds = [(None, None)] * nv
+    # every position at a sub-step end inside the workspace's bounding box (shrunk as the cells are), so the
+    # closed loop does not leave a box workspace between samples; a polygon's other sides are checked afterwards
+    pad = margin * min(decomposition.h)
+    for s in range(1, n_sub + 1):
+        for i in range(n):
+            for a in range(dim):
+                bounds[x_var(s, i, a)] = (decomposition.lo[a] + pad, decomposition.hi[a] - pad)
     for i in range(n):  # the start is fixed
         for a in range(dim):
             bounds[x_var(0, i, a)] = (float(x0[i, a]), float(x0[i, a]))

@@ -20,6 +20,7 @@ from dataclasses import dataclass
 from fractions import Fraction
 
 import numpy as np
+from shapely.geometry import LineString, Point
 
 from ..abstraction.decomposition import Decomposition
 from ..abstraction.transitions import AgentAbstraction, TransitionError, read_lam_dt
@@ -94,6 +95,7 @@ class SimulationResult:
     method: str
     certificate: ParameterReport | None
     program_bound: float | None = None
+    exits: tuple[tuple[int, int, float], ...] = ()  # (step, agent, first time) where a path leaves the workspace
 
     @property
     def max_input_ratio(self) -> np.ndarray:
@@ -160,12 +162,12 @@ class SimulationResult:
 
     @property
     def ok(self) -> bool:
-        """Every agent in its planned cell at every ``k dt`` and ``|v_i| <= v_max`` throughout.
+        """Every agent in its planned cell at every ``k dt``, ``|v_i| <= v_max`` and inside the workspace throughout.
 
         Returns
         -------
         bool
-            ``landed_ok and inputs_ok``.
+            ``landed_ok and inputs_ok`` and no ``exits``.
 
         Examples
         --------
@@ -177,7 +179,7 @@ class SimulationResult:
         >>> res.ok
         True
         """
-        return self.landed_ok and self.inputs_ok
+        return self.landed_ok and self.inputs_ok and not self.exits
 
     @property
     def certified(self) -> bool:
@@ -233,6 +235,8 @@ class SimulationResult:
                        f"{'outside' if got < 0 else got}, planned {int(self.planned_cells[k, i])}")
         for k, i in zip(*np.nonzero(self.input_ratio > 1 + 1e-9), strict=True):
             out.append(f"step {k}: {who(i)} needs |v| = {self.input_ratio[k, i]:.4g} v_max")
+        for k, i, t in self.exits:
+            out.append(f"step {k}: {who(i)} leaves the workspace (near t = {t:.4g})")
         return out
 
     def __str__(self) -> str:
@@ -257,6 +261,22 @@ def _read_plan(system: CoupledSystem, decomposition: Decomposition, joint_cells:
         for c in step:
             decomposition._check_id(c)
     return np.array(plan, dtype=np.int64).reshape(len(plan), system.n_agents)
+
+
+def _first_exit(decomposition: Decomposition, path: np.ndarray, tol: float = 1e-9) -> int | None:
+    """Index of the first dense sample of ``path`` outside the workspace, or of the start of the first segment
+    between two samples that leaves it (a non-convex polygon); ``None`` when the path stays inside."""
+    lo, hi = np.asarray(decomposition.lo), np.asarray(decomposition.hi)
+    outside = ((path < lo - tol) | (path > hi + tol)).any(axis=1)
+    if outside.any():
+        return int(np.argmax(outside))
+    if decomposition.workspace_is_box or decomposition.workspace is None:
+        return None  # a box is convex: segments between inside points stay inside
+    room = decomposition.workspace.buffer(tol)
+    for j, (a, b) in enumerate(zip(path[:-1], path[1:], strict=True)):
+        if not room.covers(LineString([a, b]) if (a != b).any() else Point(a)):
+            return j
+    return None
 
 
 def _crossed(decomposition: Decomposition, path: np.ndarray) -> tuple[int, ...]:
@@ -408,6 +428,8 @@ def _result(system: CoupledSystem, decomposition: Decomposition, plan: np.ndarra
     for k, vk in enumerate(vs):
         ratio[k] = np.linalg.norm(vk, axis=2).max(axis=0) / system.v_max
     crossed = tuple(tuple(_crossed(decomposition, xk[:, i, :]) for i in range(system.n_agents)) for xk in xs)
+    exits = tuple((k, i, float(ts[k][j])) for k, xk in enumerate(xs) for i in range(system.n_agents)
+                  if (j := _first_exit(decomposition, xk[:, i, :])) is not None)  # fmt: skip
     return SimulationResult(
         t=np.concatenate(ts) if ts else np.array([0.0]),
         x=np.concatenate(xs) if xs else samples_arr[:1].copy(),
@@ -416,7 +438,7 @@ def _result(system: CoupledSystem, decomposition: Decomposition, plan: np.ndarra
         sample_times=tuple(k * h for k in range(n_steps + 1)),
         samples=samples_arr, planned_cells=plan, sample_cells=sample_cells, landed=sample_cells == plan,
         crossed=crossed, input_ratio=ratio, laws=laws if laws is not None else tuple(() for _ in range(n_steps)),
-        v_max=system.v_max, method=method, certificate=certificate, program_bound=program_bound,
+        v_max=system.v_max, method=method, certificate=certificate, program_bound=program_bound, exits=exits,
     )
 
 
