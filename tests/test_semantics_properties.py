@@ -138,6 +138,46 @@ def test_holds_agrees_with_oracle_on_lassos(phi, word):
     assert [holds(phi, word, i) for i in checked] == expected
 
 
+def _stretched(phi: ast.Formula, factor: int) -> ast.Formula:
+    """``phi`` with every interval endpoint multiplied by ``factor``."""
+    import dataclasses
+
+    changes = {}
+    for field in dataclasses.fields(phi):
+        value = getattr(phi, field.name)
+        if isinstance(value, ast.Formula):
+            changes[field.name] = _stretched(value, factor)
+        elif isinstance(value, ast.Interval):
+            hi = None if value.hi is None else value.hi * factor
+            changes[field.name] = ast.Interval(value.lo * factor, hi, value.lo_closed, value.hi_closed)
+    return dataclasses.replace(phi, **changes) if changes else phi
+
+
+@MORE
+@given(formulas(max_leaves=6), lassos(), st.sampled_from([7, 20, 45]))
+def test_long_intervals_on_lassos_agree_with_the_oracle(phi, word, factor):
+    """Endpoints many periods long: the monitor shrinks them by whole periods (semantics._Trace.reduced) instead
+    of unrolling that far; the oracle unrolls."""
+    phi = _stretched(phi, factor)
+    checked = positions_to_check(word)
+    assert [holds(phi, word, i) for i in checked] == oracle_all(phi, word, checked)
+
+
+def test_a_huge_bound_on_a_lasso_is_decided_without_unrolling():
+    word = TimedWord.lasso(prefix=[(set(), 0)], loop=[({"a"}, 1), (set(), 2)], period=2)
+    assert not holds(parse_mitl("G[0,1000000000] a"), TimedWord.lasso(loop=[({"a"}, 0), (set(), 1)], period=2))
+    assert holds(parse_mitl("G[0,1000000000] a"), TimedWord.lasso(loop=[({"a"}, 0)], period=1))
+    assert holds(parse_mitl("F[1000000001,1000000001] a"), word)
+    assert not holds(parse_mitl("F[1000000000,1000000000] a"), word)
+    assert not holds(parse_mitl("!a U[100000,100001] a"), word) and holds(parse_mitl("true U[100000,100001] a"), word)
+    assert not holds(parse_mitl("X[100000,200000] a"), word) and holds(parse_mitl("X[0,100000] a"), word)
+    # the left operand of U fails at t = 2: a window shifted back into the first loop copy would miss that
+    word = TimedWord.lasso(prefix=[({"p"}, 0)], loop=[({"g"}, 1), (set(), 2)], period=2)
+    phi = parse_mitl("(p | g) U[1001,1001] g")
+    assert not holds(phi, word) and holds(phi, word, 1) is False and oracle_all(phi, word, [0]) == [False]
+    assert holds(parse_mitl("(p | g) U[1,1] g"), word)
+
+
 def _unrolled(word: TimedWord, count: int) -> TimedWord:
     return TimedWord.finite([word.letter(i) for i in range(count)])
 

@@ -58,6 +58,45 @@ class _Trace:
         big = bool(values) and max(abs(values[0]), abs(values[-1])) + headroom >= _INT64_SAFE
         return np.array(values, dtype=object if big else np.int64)
 
+    def reduced(self, interval: ast.Interval, *, next_step: bool = False) -> ast.Interval:
+        """An interval with the same truth values at every canonical position of this lasso, whose endpoints do
+        not grow with ``interval``'s (so the unrolling stays a few loop copies long; the word itself for a finite
+        word). With ``T0`` the first loop position's time and ``P`` the period, in ticks:
+
+        * ``X``: every delay is below ``D + 1`` (``D`` the longest step), so endpoints beyond it act as ``D + 1``;
+        * a window that starts beyond ``A = T0 + 2P`` moves back by whole periods while it still starts beyond
+          ``A``: its positions are loop positions, whose truth repeats with the period (the shift lemma of the
+          module docstring), and for ``U`` the left operand is still needed on a full period before it;
+        * a window longer than ``P + 1`` beyond ``max(lo, T0)`` holds every loop position at least once, so
+          ``hi`` can stop at ``max(lo, T0) + P + 1`` (for ``U`` an earlier copy of a witness is a witness too).
+        """
+        if self.loop_len == 0:
+            return interval
+        scale, period = self.scale, self.period
+        lo = interval.lo * scale
+        hi = None if interval.hi is None else interval.hi * scale
+        lo_closed, hi_closed = interval.lo_closed, interval.hi_closed
+        if next_step:
+            steps = [b - a for a, b in zip(self.times, self.times[1:], strict=False)]
+            cap = max([*steps, period - (self.times[-1] - self.times[self.prefix_len])]) + 1
+            if lo >= cap:  # no step is that long: never met, as [cap, cap] is never met
+                lo, hi, lo_closed, hi_closed = cap, cap, True, True
+            elif hi is None or hi > cap:
+                hi, hi_closed = cap, True
+        else:
+            first = self.times[self.prefix_len]
+            start = first + 2 * period
+            if lo > start + period:
+                shift = (lo - start) // period * period
+                lo -= shift
+                hi = None if hi is None else hi - shift
+            cap = max(lo, first) + period + 1
+            if hi is not None and hi > cap:
+                hi, hi_closed = cap, True
+        if lo == interval.lo * scale and hi == (None if interval.hi is None else interval.hi * scale):
+            return interval
+        return ast.Interval(Fraction(lo) / scale, None if hi is None else Fraction(hi) / scale, lo_closed, hi_closed)
+
     def extension(self, interval: ast.Interval) -> tuple[np.ndarray, np.ndarray]:
         """(times, canonical index) of enough positions to decide ``interval`` at every canonical position."""
         reach = self.ticks(interval.hi if interval.hi is not None else interval.lo)
@@ -132,6 +171,7 @@ class _Evaluator:
 
     def _temporal(self, op, interval: ast.Interval, *children: np.ndarray) -> np.ndarray:
         trace = self.trace
+        interval = trace.reduced(interval, next_step=op is _next)
         times, index = trace.extension(interval)
         extended = [c[index] for c in children]
         return op(times, *extended, interval, trace.scale)[: trace.m]
