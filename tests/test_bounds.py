@@ -133,3 +133,18 @@ def test_report_without_dt_and_str():
     bad = PAPER.check_parameters(R=200, lam=0.1, dmax=1.0)
     assert [c.name for c in bad.violated] == ["cell diameter (dmax)"]
     assert "too large by a factor" in str(bad)
+
+
+def test_c1_is_part_of_the_radius_check():
+    """Two agents, edge-Laplacian bound: its smallest radius R = 10 gives M = v_max exactly, which (C1) excludes
+    (M > v_max); abstraction_bounds refuses it like check_parameters, and a radius just above is certified."""
+    s = CoupledSystem(2, [(0, 1)], v_max=10)
+    with pytest.raises(ParameterError, match=r"\(C1\) needs M = sqrt\(max N_i\) R > v_max = 10, so R > 10"):
+        s.abstraction_bounds(10, 0.2, bound="edge_laplacian")
+    report = check_parameters(s, R=10, lam=0.2, bound="edge_laplacian")
+    assert [c.name for c in report.violated] == ["(C1) M > v_max"]
+    assert "R > v_max / sqrt(max N_i) = 10 for (C1)" in str(report)
+    b = s.abstraction_bounds(10.5, 0.2, bound="edge_laplacian")
+    dmax, dt = b.suggest()
+    assert b.certifies(dmax, dt) and check_parameters(s, R=10.5, lam=0.2, dmax=dmax, dt=dt, bound="edge_laplacian").ok
+    assert "(equal: the bound is strict)" in str(check_parameters(s, R=10, lam=0.2))

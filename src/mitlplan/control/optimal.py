@@ -19,8 +19,9 @@ the run must equal the state at the loop start, so the loop's inputs repeat fore
 
 Nothing from the program is trusted: the inputs are applied to the dynamics again (matrix exponentials, exact up to
 floating point), the positions at every ``k dt`` are located in the decomposition, ``|v_i|`` is measured and the path
-is checked to stay in the workspace, exactly as for the transition law; the result is an ordinary :class:`~mitlplan.control.simulate.SimulationResult` with
-``method == "optimal"`` and no laws. It is an open-loop input sequence for the nominal model, not a feedback law.
+is checked to stay in the workspace, exactly as for the transition law; the result is an ordinary
+:class:`~mitlplan.control.simulate.SimulationResult` with ``method == "optimal"`` and no laws. It is an open-loop
+input sequence for the nominal model, not a feedback law.
 """
 
 from __future__ import annotations

@@ -409,7 +409,13 @@ def abstraction_bounds(system: CoupledSystem, R: object, lam: object, *, bound: 
             f"R = {r:.6g} is too small: the edge-Laplacian bound needs R >= ||D^T|| sqrt(N) v_max / lambda_2 = "
             f"{r_min:.6g}"
         )
-    return _bounds_unchecked(system, r, lam_f, bound, lipschitz)
+    b = _bounds_unchecked(system, r, lam_f, bound, lipschitz)
+    if b.M <= system.v_max * (1 + 1e-12):
+        raise ParameterError(
+            f"R = {r:.6g} is too small: (C1) needs M = sqrt(max N_i) R > v_max = {system.v_max:g}, so R > "
+            f"{system.v_max / b.L1:.6g}"
+        )
+    return b
 
 
 # --------------------------------------------------------------------------- the parameter check
@@ -508,7 +514,9 @@ class ParameterReport:
             f"(bound={self.bound}, L {self.lipschitz})",
             *(str(c) for c in self.conditions),
             "  admissible ranges:",
-            f"    R: {_radius_condition_text(self.bound)} = {self.R_min:.6g}",
+            f"    R: {_radius_condition_text(self.bound)} = {self.R_min:.6g}"
+            + (f", and R > v_max / sqrt(max N_i) = {self.v_max * self.R / self.M:.6g} for (C1)"
+               if self.v_max * self.R / self.M >= self.R_min * (1 - 1e-12) else ""),
             f"    dmax: (0, {self.dmax_max:.6g}] with this R (M = {self.M:.6g}, L = {self.L:.6g});"
             f" {'< ' if self.bound == 'theorem1' else '<= '}{self.dmax_max_at_R_min:.6g} at the smallest R",
         ]
@@ -588,7 +596,9 @@ def check_parameters(system: CoupledSystem, *, R: object, lam: object, dmax: obj
     else:
         ok_r = r >= r_min * (1 - 1e-12)
         det = f"R = {r:.6g} {'>=' if ok_r else '<'} ||D^T|| sqrt(N) v_max / lambda_2 = {r_min:.6g}"
-    if not ok_r:
+    if not ok_r and abs(r_min - r) <= 1e-9 * r_min:
+        det += " (equal: the bound is strict)"
+    elif not ok_r:
         det += f" (short by {r_min - r:.6g}; a factor {r_min / r:.3g})"
     conds.append(Condition("boundedness radius", ok_r, det))
     ok_m = b.M > v

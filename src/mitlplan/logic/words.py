@@ -234,7 +234,7 @@ class TimedWord:
         unknown = set(data) - {"prefix", "loop", "period"}
         if unknown:
             raise WordError(f"unknown keys {sorted(unknown)} in timed word; expected prefix, loop, period")
-        if data.get("loop"):
+        if "loop" in data and data["loop"] is not None:
             if "period" not in data:
                 raise WordError("a timed word with a loop needs a 'period'")
             return cls.lasso(prefix=data.get("prefix", []), loop=data["loop"], period=data["period"])
