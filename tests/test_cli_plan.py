@@ -53,6 +53,20 @@ def test_plan_json_keeps_integer_states(tmp_path):
     assert json.loads(out.read_text())["states"] == [0, 1]
 
 
+def test_tba_refuses_to_write_text_into_an_image_file(tmp_path, capsys):
+    assert main(["tba", "F[0.5,1.7] green", "-o", str(tmp_path / "tba.png")]) == 2
+    assert "render the DOT text with Graphviz" in capsys.readouterr().err
+    assert not (tmp_path / "tba.png").exists()
+
+
+def test_quiet_and_verbose_also_after_the_command(capsys, caplog):
+    import logging
+
+    with caplog.at_level(logging.INFO, logger="mitlplan"):
+        assert main(["plan", "examples/paper_wts.yaml", "G F green", "-q", "-v"]) == 0
+    assert "loop back to #0" in capsys.readouterr().out
+
+
 def test_plan_rejects_negative_budgets(capsys):
     assert main(["plan", "examples/paper_wts.yaml", "F green", "--max-states", "-5"]) == 2
     assert "max_states must be None or an int >= 0, got -5" in capsys.readouterr().err

@@ -41,13 +41,19 @@ def test_every_lazy_top_level_name_resolves():
 
 
 def test_tutorial_python_blocks_run(capsys):
+    """Every Python block of the tutorial runs, and prints exactly the comment lines that end it."""
     text = (ROOT / "docs" / "tutorial.md").read_text(encoding="utf-8")
     blocks = re.findall(r"```python\n(.*?)```", text, flags=re.S)
     assert blocks
+    checked = 0
     for block in blocks:
         exec(compile(block, "docs/tutorial.md", "exec"), {})
-    out = capsys.readouterr().out
-    assert "solved True" in out
-    # section 8: the law fails the hub with the paper's transitions (optimal inputs used), not with the flow's
-    assert "paper solved True {'transition_law_max_ratio': 1.626106, 'used': 'optimal inputs'" in out
-    assert "flow solved True {'transition_law_max_ratio': 0.933285, 'used': 'transition law'}" in out
+        out = capsys.readouterr().out.strip().splitlines()
+        lines = block.rstrip().splitlines()
+        expected = []
+        while lines and lines[-1].startswith("# "):
+            expected.insert(0, lines.pop()[2:])
+        if expected:
+            assert out[-len(expected) :] == expected
+            checked += 1
+    assert checked == 2  # sections 7 and 8

@@ -137,6 +137,17 @@ def test_solve_into_a_used_folder_leaves_no_stale_outputs(tmp_path):
     assert sorted(p.name for p in out.iterdir()) == ["notes.txt", "plan.json"]
 
 
+def test_solve_says_which_figures_it_did_not_write(tmp_path, capsys):
+    assert main(["solve", str(EXAMPLES / "two_agents.yaml"), "--figures"]) == 2
+    assert "give --out DIR as well" in capsys.readouterr().err
+    data = _data("two_agents")
+    data["agents"][1]["formula"] = "F[0,0.2] b"
+    bad = tmp_path / "infeasible.yaml"
+    bad.write_text(yaml.safe_dump(data), encoding="utf-8")
+    assert main(["solve", str(bad), "--out", str(tmp_path / "o"), "--figures"]) == 1
+    assert "figures: not written (they need a solved plan; the plan is infeasible)" in capsys.readouterr().out
+
+
 def test_infinite_horizon_lasso():
     problem = parse_scenario(_data("patrol_infinite")).problem()
     assert problem.horizon is None

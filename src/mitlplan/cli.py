@@ -141,6 +141,9 @@ def _solve(scenario, args) -> int:
     from .io.progress import search_progress
     from .team.plan import synthesize
 
+    if getattr(args, "figures", False) and not args.out:
+        raise MitlplanError("--figures writes into the output folder: give --out DIR as well")
+
     transitions = getattr(args, "transitions", None)
     if transitions is not None:  # --transitions overrides abstraction.transitions
         from .io.scenario import Scenario
@@ -160,11 +163,24 @@ def _solve(scenario, args) -> int:
         plan = synthesize(problem, progress=progress, **options)
     print(plan.summary())
     if args.out:
-        for path in _write_outputs(plan, args.out, figures=getattr(args, "figures", False), title=scenario.name):
+        figures = getattr(args, "figures", False)
+        for path in _write_outputs(plan, args.out, figures=figures, title=scenario.name):
             print(f"wrote {path}")
+        _note_missing_figures(plan, figures)
     if plan.status == "solved" and not plan.verified:
         print("the plan is NOT verified (see the failed checks above): exit status 1")
     return 0 if plan.verified else 1
+
+
+def _note_missing_figures(plan, figures: bool) -> None:
+    """Say which of the figures asked for were not written, and why."""
+    if not figures:
+        return
+    if plan.status != "solved":
+        print(f"figures: not written (they need a solved plan; the plan is {plan.status})")
+    elif plan.problem.decomposition.dim != 2:
+        print(f"figures: workspace, plan, reach and the animation need a 2-D workspace (this one has "
+              f"{plan.problem.decomposition.dim} axes); timing, inputs and report.html written")  # fmt: skip
 
 
 def _cmd_solve(args: argparse.Namespace) -> int:
@@ -207,6 +223,9 @@ def _cmd_demo(args: argparse.Namespace) -> int:
 def _cmd_tba(args: argparse.Namespace) -> int:
     from .automata.export import render_tba
 
+    if args.output and Path(args.output).suffix.lower() in (".png", ".svg", ".pdf", ".jpg", ".jpeg"):
+        raise MitlplanError(f"{args.output}: the automaton is written as text ({args.format}); for a picture, "
+                            "render the DOT text with Graphviz: mitlplan tba FORMULA | dot -Tpng -o tba.png")
     text = render_tba(args.formula, args.format)
     if args.output:
         from .io.results import write_text_atomic
@@ -220,21 +239,28 @@ def _cmd_tba(args: argparse.Namespace) -> int:
 
 def build_parser() -> argparse.ArgumentParser:
     parser = argparse.ArgumentParser(prog="mitlplan", description=__doc__)
-    parser.add_argument("-v", "--verbose", action="count", default=0, help="log progress (-vv for debug)")
+    parser.add_argument("-v", "--verbose", action="count", default=0, help="log the stages (-vv for debug)")
     parser.add_argument("-q", "--quiet", action="store_true", help="no progress bars")
+    # the same two options after the command too (mitlplan solve X -q); SUPPRESS keeps the ones given before it
+    common = argparse.ArgumentParser(add_help=False)
+    common.add_argument("-v", "--verbose", action="count", default=argparse.SUPPRESS, help="log the stages")
+    common.add_argument("-q", "--quiet", action="store_true", default=argparse.SUPPRESS, help="no progress bars")
     sub = parser.add_subparsers(dest="command", required=True)
 
-    p = sub.add_parser("parse", help="print a formula normalized, its atoms and time horizon")
+    def command(name: str, **kwargs) -> argparse.ArgumentParser:
+        return sub.add_parser(name, parents=[common], **kwargs)
+
+    p = command("parse", help="print a formula normalized, its atoms and time horizon")
     p.add_argument("formula")
     p.set_defaults(func=_cmd_parse)
 
-    p = sub.add_parser("check", help="decide whether a timed word (JSON) satisfies a formula")
+    p = command("check", help="decide whether a timed word (JSON) satisfies a formula")
     p.add_argument("formula")
     p.add_argument("wordfile", help='JSON: {"prefix": [[labels, time], ...], "loop": [...], "period": P}')
     p.add_argument("--position", type=int, default=0)
     p.set_defaults(func=_cmd_check)
 
-    p = sub.add_parser("plan", help="find a time-optimal run of a WTS (YAML/JSON) satisfying a formula")
+    p = command("plan", help="find a time-optimal run of a WTS (YAML/JSON) satisfying a formula")
     p.add_argument("wtsfile", help="WTS as YAML or JSON: states, initial, transitions, labels")
     p.add_argument("formula")
     p.add_argument("--horizon", type=int, default=None, help="finite run of at most K transitions")
@@ -245,13 +271,13 @@ def build_parser() -> argparse.ArgumentParser:
                    help="lasso search: on the fly, dense (vectorised product), or auto (default: on the fly first)")
     p.set_defaults(func=_cmd_plan)
 
-    p = sub.add_parser("tba", help="write the timed Büchi automaton of a formula")
+    p = command("tba", help="write the timed Büchi automaton of a formula")
     p.add_argument("formula")
     p.add_argument("--format", choices=["dot", "tck", "uppaal"], default="dot")
     p.add_argument("-o", "--output", default=None, help="file to write (default: standard output)")
     p.set_defaults(func=_cmd_tba)
 
-    p = sub.add_parser("solve", help="plan and verify a team scenario (YAML)")
+    p = command("solve", help="plan and verify a team scenario (YAML)")
     p.add_argument("scenario")
     p.add_argument("--out", default=None, help="folder for plan.json, trajectories.csv and figures")
     p.add_argument("--figures", action="store_true", help="also write PNG and SVG figures and report.html")
@@ -265,7 +291,7 @@ def build_parser() -> argparse.ArgumentParser:
                         "optimal inputs when the law fails (auto)")  # fmt: skip
     p.set_defaults(func=_cmd_solve)
 
-    p = sub.add_parser("demo", help="solve the built-in example (the paper's three agents) and verify it")
+    p = command("demo", help="solve the built-in example (the paper's three agents) and verify it")
     p.add_argument("--out", default="mitlplan-demo", help="output folder (default: mitlplan-demo)")
     p.add_argument("--no-figures", action="store_true", help="write plan.json and trajectories.csv only")
     p.set_defaults(func=_cmd_demo)

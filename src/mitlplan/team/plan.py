@@ -588,6 +588,9 @@ def verify_run(problem: Problem, run: JointRun, *, method: str = "given", stats:
     sim, extra = _realise(problem, run, cells_seq, x0, realisation, simulate_method, stats, progress)
     failures += sim.failures(problem.names) + extra
     stats["stage_seconds"]["simulation"] = round(time.perf_counter() - t1, 6)
+    log.info("closed loop (%s): max |v|/v_max %.3f, %s", stats["realisation"].get("used", "-"),
+             float(sim.max_input_ratio.max(initial=0.0)), "lands in every planned cell" if sim.landed_ok else
+             "misses planned cells")  # fmt: skip
     reports = []
     ratios = sim.max_input_ratio
     for i, a in enumerate(problem.agents):
@@ -599,6 +602,7 @@ def verify_run(problem: Problem, run: JointRun, *, method: str = "given", stats:
             failures.append(f"agent {a.name}: the sampled word does not satisfy {a.formula}")
         reports.append(AgentReport(a.name, a.formula, actual, word, ok, met_time(a.formula, word) if ok else None,
                                    float(ratios[i])))  # fmt: skip
+    log.info("verification: %s", "every check passed" if not failures else f"{len(failures)} failed checks")
     return TeamPlan("solved", method, problem, run, tuple(reports), sim, stats, tuple(failures))
 
 

@@ -35,6 +35,7 @@ from __future__ import annotations
 
 import heapq
 import itertools
+import logging
 import time
 from collections.abc import Callable, Hashable, Sequence
 from dataclasses import dataclass, field
@@ -45,6 +46,8 @@ from ..automata.alternating import FormulaAutomaton
 from ..logic import ast
 from ..wts.budget import check_budget
 from ..wts.search import Budget, tick_scale
+
+log = logging.getLogger(__name__)
 
 Cell = Hashable
 NeighbourSpec = Cell | frozenset  # a known cell, or the set of cells the neighbour may be in
@@ -769,6 +772,9 @@ def synthesize_team(
         outcome = func(model, automata, budget=budget, **shared, **kwargs)
         stages[name] = round(time.perf_counter() - t0, 6)
         attempts.append({"strategy": name, "found": outcome.run is not None, **outcome.stats})
+        found = "a joint run" if outcome.run is not None else (
+            "proof of infeasibility" if outcome.proven_infeasible else "no joint run")  # fmt: skip
+        log.info("stage %s: %s in %.3f s (%d product states so far)", name, found, stages[name], budget.states)
         return outcome
 
     shared: dict = {}
@@ -776,6 +782,8 @@ def synthesize_team(
         t0 = time.perf_counter()
         shared["reach"] = reachable_cells(model, horizon, budget=budget)
         stages["reachable cells"] = round(time.perf_counter() - t0, 6)
+        log.info("reachable cells over %d steps: %s per agent", horizon, [len(frozenset().union(*r))
+                                                                       for r in shared["reach"]])  # fmt: skip
     outcome = None
     if horizon is not None and strategy in ("auto", "best_response"):
         outcome = run_stage("best_response", best_response, horizon=horizon)

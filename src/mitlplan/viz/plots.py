@@ -32,8 +32,8 @@ from ..exact import format_fraction
 KINDS = ("plan", "workspace", "reach", "timing", "inputs")
 
 #: agent colours, chosen away from the paper's region colours (black/orange/red/green/yellow/blue)
-AGENT_COLOURS = ("#7b2cbf", "#008b8b", "#e6007e", "#8c564b", "#4b0082", "#556b2f", "#c71585", "#2f4f4f",
-                 "#b8860b", "#1e90ff")  # fmt: skip
+AGENT_COLOURS = ("#7b2cbf", "#008b8b", "#e6007e", "#8c564b", "#1f3a93", "#556b2f", "#708090", "#2f4f4f",
+                 "#b8860b", "#1e90ff")  # fmt: skip  (no two alike among the first seven: a hub with six leaves)
 #: region colours for regions whose name is not a colour
 REGION_PALETTE = ("#fdb462", "#b3de69", "#bebada", "#fb8072", "#80b1d3", "#fccde5", "#ffed6f", "#bc80bd",
                   "#ccebc5", "#8dd3c7", "#d9d9d9")  # fmt: skip
@@ -475,6 +475,8 @@ def plot_plan(plan, ax=None, *, agents=None, title: str | None = None, step_labe
     _draw_workspace(ax, dec, fill_alpha=0.22, name_size=9, grid_colour="#c8c8c8", name_anchor="corner")
     polys = _cell_polygons(dec)
     planned = np.asarray(sim.planned_cells)
+    lasso = plan.run.loop_start is not None
+    numbered = len(plan.run.cells) if lasso else len(sim.samples)
     for i in _agent_indices(plan, agents):
         colour = agent_colour(i)
         for cell in dict.fromkeys(int(c) for c in planned[:, i]):
@@ -487,15 +489,23 @@ def plot_plan(plan, ax=None, *, agents=None, title: str | None = None, step_labe
         ax.plot(samples[:, 0], samples[:, 1], linestyle="none", marker="o", markersize=4.5, color=colour,
                 markeredgecolor="white", markeredgewidth=0.7, zorder=6)  # fmt: skip
         ax.plot(*samples[0], marker="s", markersize=9, color=colour, markeredgecolor="white", zorder=7)
-        ax.plot(*samples[-1], marker="*", markersize=14, color=colour, markeredgecolor="white", zorder=7)
+        if lasso:  # the simulation runs the loop twice; the run's own steps are numbered, its loop entry ringed
+            ax.plot(*samples[plan.run.loop_start], marker="o", markersize=12, markerfacecolor="none",
+                    markeredgecolor=colour, markeredgewidth=1.8, zorder=7)  # fmt: skip
+        else:
+            ax.plot(*samples[-1], marker="*", markersize=14, color=colour, markeredgecolor="white", zorder=7)
         if step_labels:
-            for k, pt in enumerate(samples):
+            for k, pt in enumerate(samples[:numbered]):
                 ax.annotate(str(k), pt, xytext=(3, 3), textcoords="offset points", fontsize=6.5, color=colour,
                             path_effects=_text_outline(2), zorder=8)  # fmt: skip
-    loop = "" if plan.run.loop_start is None else f", loop from step {plan.run.loop_start}"
-    ax.set_title(title or f"plan: {plan.run.steps} steps of dt = {format_fraction(p.dt)} s{loop}\n"
-                          "(square: start, dots: samples k dt, star: end, shaded: planned cells)",
-                 fontsize=10)  # fmt: skip
+    if lasso:
+        head = (f"plan: {len(plan.run.cells) - plan.run.loop_start} steps of dt = {format_fraction(p.dt)} s "
+                f"repeated forever from step {plan.run.loop_start} (shown twice)")  # fmt: skip
+        marks = "square: start, dots: samples k dt (the run's own numbered), ring: loop entry, shaded: planned cells"
+    else:
+        head = f"plan: {plan.run.steps} steps of dt = {format_fraction(p.dt)} s"
+        marks = "square: start, dots: samples k dt, star: end, shaded: planned cells"
+    ax.set_title(title or f"{head}\n({marks})", fontsize=10)
     _legend(fig, ax, own)
     return fig
 

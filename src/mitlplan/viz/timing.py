@@ -262,7 +262,7 @@ def plot_timing(plan, ax=None, *, agents=None, title: str | None = None, figsize
             a.text(t_max, y + 0.3, o.describe(), ha="right", va="bottom", fontsize=8.5, color=good,
                    fontweight="bold", path_effects=_text_outline(2.5), zorder=6)  # fmt: skip
             ticks.append(y)
-            ticklabels.append(f"{o.kind}{'' if o.interval.is_everything else str(o.interval)} {o.target}")
+            ticklabels.append(str(o.node))  # the whole operator: both operands of U and R, with parentheses
         if rep.met_time is not None:
             a.axvline(float(rep.met_time), color="#2e7d32", linewidth=1.4, linestyle="--", zorder=1)
         status = f"met at {format_fraction(rep.met_time)} s" if rep.met_time is not None else (
