@@ -136,6 +136,16 @@ def test_each_bad_value_gets_one_error_naming_its_path(base, path, value, messag
     assert str(info.value).count("\n  ") <= 1  # one error line, not one per member of a type union
 
 
+def test_agents_are_named_in_schema_errors_and_a_flat_box_is_one_error(base):
+    del base["agents"][1]["formula"]
+    base["regions"][0]["box"] = [0, 1, 0, 2]
+    with pytest.raises(ScenarioError) as info:
+        parse_scenario(base, source="tiny.yaml")
+    lines = str(info.value).splitlines()[1:]
+    assert lines == ["  regions.0.box: a box is one [lo, hi] pair per axis, e.g. [[0, 2], [0, 1]], got [0, 1, 0, 2]",
+                     "  agents.1.formula: Field required (agent r2)"]
+
+
 def test_start_of_the_wrong_dimension(base):
     base["agents"][1]["start"] = [1, 1, 1]
     with pytest.raises(ScenarioError, match=r"agents\.r2\.start: \[1, 1, 1\] has 3 coordinates; the workspace has 2"):

@@ -68,6 +68,13 @@ class RegionSpec(_Strict):
     name: str | None = None
     box: list[Interval1D] | None = None
     polygon: list[Point] | None = None
+
+    @field_validator("box", mode="before")
+    @classmethod
+    def _box_of_pairs(cls, value):
+        if value is None or isinstance(value, list) and all(isinstance(v, list) and len(v) == 2 for v in value):
+            return value
+        raise ValueError(f"a box is one [lo, hi] pair per axis, e.g. [[0, 2], [0, 1]], got {value!r}")
     services: list[str] = Field(default_factory=list)
 
     @model_validator(mode="after")
@@ -200,13 +207,22 @@ class ScenarioSpec(_Strict):
         return self
 
 
-def _format_errors(exc: ValidationError, source: str) -> str:
+def _format_errors(exc: ValidationError, source: str, data: dict | None = None) -> str:
+    """One line per error, ``path: message``; under ``agents.<k>`` the agent's ``name`` is added when the file gives
+    one (the problem's own errors name agents: ``agents.r2.start``)."""
+    names = {}
+    for k, agent in enumerate((data or {}).get("agents") or []):
+        if isinstance(agent, dict) and isinstance(agent.get("name"), str):
+            names[k] = agent["name"]
     lines = []
     for err in exc.errors():
-        path = ".".join(str(p) for p in err["loc"]) or "(top level)"
+        loc = err["loc"]
+        path = ".".join(str(p) for p in loc) or "(top level)"
         msg = err["msg"].removeprefix("Value error, ")
         if err["type"] == "extra_forbidden":
             msg = "unknown key (not part of the scenario format; see docs/scenarios.md)"
+        if len(loc) > 1 and loc[0] == "agents" and loc[1] in names:
+            msg += f" (agent {names[loc[1]]})"
         lines.append(f"  {path}: {msg}")
     return f"{source}: invalid scenario\n" + "\n".join(lines)
 
@@ -398,7 +414,7 @@ def parse_scenario(data: object, *, source: str = "<scenario>") -> Scenario:
     try:
         spec = ScenarioSpec.model_validate(data)
     except ValidationError as exc:
-        raise ScenarioError(_format_errors(exc, source)) from None
+        raise ScenarioError(_format_errors(exc, source, data)) from None
     return Scenario(spec, source)
 
 

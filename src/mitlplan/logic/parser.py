@@ -18,7 +18,7 @@ from . import ast
 
 _FRIENDLY = {
     "NAME": "an atom", "NUMBER": "a number", "LPAR": "'('", "RPAR": "')'", "LSQB": "'['", "RSQB": "']'",
-    "SEP": "',' or ':'", "INF": "'inf'", "NOT": "'!'", "AND": "'&'", "OR": "'|'", "IMPLIES": "'->'",
+    "SEP": "','", "INF": "'inf'", "NOT": "'!'", "AND": "'&'", "OR": "'|'", "IMPLIES": "'->'",
     "IFF": "'<->'", "UNTIL": "'U'", "RELEASE": "'R'", "NEXT": "'X'", "WEAKNEXT": "'WX'",
     "EVENTUALLY": "'F'", "ALWAYS": "'G'", "TRUE": "'true'", "FALSE": "'false'", "MINUS": "'-'",
     "$END": "end of input",
