@@ -62,7 +62,7 @@ class MITLSyntaxError(MitlplanError, ValueError):
     ...     print(exc.position, exc.text)
     ...     print(exc)
     6 F[0,2 a
-    unexpected 'a'; expected ')', ',' or ':', ']' (at position 6)
+    unexpected 'a'; expected ')', ',', ']' (at position 6)
       F[0,2 a
             ^
     """
