@@ -210,6 +210,8 @@ def test_bad_polygons():
         Region([(0, 0), (1, 1), (2, 2)], {"a"})  # collinear
     with pytest.raises(GeometryError, match="services must be non-empty strings"):
         Region([(0, 1), (0, 1)], {3})
+    with pytest.raises(GeometryError, match="that formulas can name .*got 'Zone-1'"):
+        Region([(0, 1), (0, 1)], {"Zone-1"})
 
 
 def test_same_label_overlaps_merge():

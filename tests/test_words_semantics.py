@@ -46,6 +46,8 @@ def test_lasso_positions():
         (lambda: TimedWord.finite([("green", 0)]), "string"),
         (lambda: TimedWord.lasso(prefix=[], loop=[], period=1), "at least one"),
         (lambda: TimedWord.lasso(prefix=[], loop=[(set(), 0), (set(), 2)], period=2), "exceed"),
+        (lambda: TimedWord.finite([({"x y"}, 0)]), r"label 'x y' is not an atom name"),
+        (lambda: TimedWord.finite([({"until"}, 0)]), r"label 'until' is not an atom name .*not a keyword"),
     ],
 )
 def test_word_errors(build, message):
@@ -85,6 +87,7 @@ def test_satisfaction_monitor():
         (dict(states=["a"], initial=["a"], transitions=[], labels={"z": {"p"}}), "'z'"),
         (dict(states=["a"], initial=["a"], transitions=[], labels={"a": "p"}), "string"),
         (dict(states=["a"], initial="a", transitions=[]), "initial must be a list of states, got 'a'"),
+        (dict(states=["a"], initial=["a"], transitions=[], labels={"a": {"Zone-1"}}), "'Zone-1' is not an atom name"),
         (dict(states="a", initial=["a"], transitions=[]), "states must be a list of states, got 'a'"),
         (dict(states=["a"], initial=["a"], transitions=[{"source": "a", "target": "a", "duration": 1, "foo": 2}]),
          r"transitions\[0\]: unknown keys \['foo'\]"),

@@ -15,6 +15,7 @@ import shapely
 from shapely.geometry import Polygon, box
 from shapely.validation import explain_validity
 
+from ..logic.ast import is_atom_name
 from .decomposition import Decomposition, GeometryError, _diameter, _polygons, _reference_point
 
 
@@ -150,8 +151,9 @@ class Region:
             services = (services,)
         svc = frozenset(services)
         for s in svc:
-            if not isinstance(s, str) or not s:
-                raise GeometryError(f"region {label!r}: services must be non-empty strings, got {s!r}")
+            if not is_atom_name(s):
+                raise GeometryError(f"region {label!r}: services must be non-empty strings that formulas can name "
+                                    f"(atoms: [a-z_][A-Za-z0-9_]*, not a keyword), got {s!r}")  # fmt: skip
         object.__setattr__(self, "geometry", poly)
         object.__setattr__(self, "intervals", iv)
         object.__setattr__(self, "services", svc)

@@ -26,6 +26,17 @@ KEYWORDS = frozenset(
 ATOM_PATTERN = re.compile(r"[a-z_][A-Za-z0-9_]*\Z")
 
 
+def is_atom_name(name: object) -> bool:
+    """Whether ``name`` can be an atomic proposition: ``[a-z_][A-Za-z0-9_]*`` and not a keyword.
+
+    Examples
+    --------
+    >>> is_atom_name("green"), is_atom_name("Zone-1"), is_atom_name("until")
+    (True, False, False)
+    """
+    return isinstance(name, str) and bool(ATOM_PATTERN.match(name)) and name not in KEYWORDS
+
+
 class Formula:
     """Base class of MITL formulas. Subclasses are frozen dataclasses.
 

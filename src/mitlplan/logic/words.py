@@ -13,6 +13,7 @@ from fractions import Fraction
 
 from ..errors import TimeValueError, WordError
 from ..exact import format_fraction, to_fraction
+from .ast import is_atom_name
 
 Letter = tuple[frozenset[str], Fraction]
 
@@ -44,8 +45,8 @@ def _read_labels(labels: object, where: str) -> frozenset[str]:
     except TypeError:
         raise WordError(f"{where}: labels must be a set of atom names, got {labels!r}") from None
     for item in items:
-        if not isinstance(item, str):
-            raise WordError(f"{where}: label {item!r} is not an atom name (a string)")
+        if not is_atom_name(item):
+            raise WordError(f"{where}: label {item!r} is not an atom name ([a-z_][A-Za-z0-9_]*, not a keyword)")
     return items
 
 

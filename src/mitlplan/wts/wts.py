@@ -14,6 +14,7 @@ from typing import Any
 
 from ..errors import TimeValueError, WTSError
 from ..exact import format_fraction, to_fraction
+from ..logic.ast import is_atom_name
 from ..logic.words import TimedWord
 
 State = Hashable
@@ -160,8 +161,8 @@ class WTS:
                 raise WTSError(f"labels[{s!r}] must be a set of atom names, got the string {value!r}")
             labels[s] = frozenset(value)
             for atom in labels[s]:
-                if not isinstance(atom, str):
-                    raise WTSError(f"labels[{s!r}]: {atom!r} is not an atom name")
+                if not is_atom_name(atom):
+                    raise WTSError(f"labels[{s!r}]: {atom!r} is not an atom name ([a-z_][A-Za-z0-9_]*, not a keyword)")
         object.__setattr__(self, "states", states)
         object.__setattr__(self, "initial", initial)
         object.__setattr__(self, "transitions", transitions)
