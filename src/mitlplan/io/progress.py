@@ -42,20 +42,25 @@ def search_progress(description: str, *, quiet: bool = False, stream=None):
         return
     from tqdm import tqdm
 
-    bar = tqdm(desc=description, unit=" states", file=stream, leave=False, dynamic_ncols=True)
+    # one counter whose unit follows what is being counted
+    bar = tqdm(desc=description, unit="states", file=stream, leave=False, dynamic_ncols=True, mininterval=0.2,
+               bar_format="{desc}: {n_fmt} {unit} [{elapsed}{postfix}]")
 
     def update(stats: dict) -> None:
         # searches report product states; the decomposition reports boxes cut; the simulation reports steps
         if "product_states" in stats:
-            bar.set_description(f"{description}: search", refresh=False)
+            bar.set_description_str(f"{description} (search)", refresh=False)
+            bar.unit = "states"
             bar.n = stats["product_states"]
             bar.set_postfix(seconds=f"{stats.get('seconds', 0):.1f}", refresh=False)
         elif "boxes_cut" in stats:
-            bar.set_description(f"{description}: cells", refresh=False)
+            bar.set_description_str(f"{description} (cutting cells)", refresh=False)
+            bar.unit = "boxes"
             bar.n = stats["boxes_cut"]
             bar.set_postfix(of=stats.get("boxes_to_cut"), refresh=False)
         elif "step" in stats:
-            bar.set_description(f"{description}: simulation", refresh=False)
+            bar.set_description_str(f"{description} (simulation)", refresh=False)
+            bar.unit = "steps"
             bar.n = stats["step"]
             bar.set_postfix(of=stats.get("steps"), refresh=False)
         bar.refresh()
