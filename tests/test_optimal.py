@@ -180,3 +180,15 @@ def test_a_failed_program_is_reported_not_raised(monkeypatch):
     assert "more than 1" in plan.stats["realisation"]["optimal_inputs"]
     auto = verify_run(problem, run)  # the law fails (1.125 v_max), the optimal inputs cannot be tried: the law's result
     assert not auto.verified and auto.stats["realisation"]["used"] == "transition law"
+
+
+def test_a_thin_cell_along_the_workspace_edge_stays_feasible():
+    """The sub-step positions are kept inside the workspace's bounding box, shrunk no more than the thinnest
+    planned cell (a 0.01-high dock along the bottom edge)."""
+    dec = decompose([(0, 4), (0, 2)], [Region([(0, 4), (0, 0.01)], {"dock"})], cell_size=1)
+    system = CoupledSystem(2, [(0, 1)], v_max=2)
+    start = [[0.5, 0.5], [1.5, 0.5]]
+    dock = dec.cell_at((0.5, 0.005))
+    res = optimal_inputs(system, dec, [(dec.cell_at(start[0]), dec.cell_at(start[1])), (dock, dec.cell_at(start[1]))],
+                         start, dt=1)  # fmt: skip
+    assert res.ok and res.max_input_ratio.max() < 1

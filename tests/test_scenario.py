@@ -119,9 +119,9 @@ def test_other_field_errors_name_their_path(base):
         (("abstraction", "dt"), True, r"abstraction\.dt: dt must be a number or an exact text"),
         (("abstraction", "dt"), [1, 2], r"abstraction\.dt: dt must be a number or an exact text"),
         (("horizon",), True, r"horizon: expected a whole number, got True"),
-        (("v_max",), "10", r"v_max: expected a number, got '10'"),
+        (("v_max",), "ten", r"v_max: expected a number, got 'ten'"),
         (("v_max",), float("inf"), r"v_max: Input should be a finite number"),
-        (("abstraction", "lam"), "0.5", r"abstraction\.lam: expected a number"),
+        (("abstraction", "lam"), "half", r"abstraction\.lam: expected a number"),
         (("workspace",), 5, r"workspace: workspace must be a box"),
         (("abstraction", "cell_size"), [1, 1, 1], r"cell_size must be one number or one per axis \(2\)"),
     ],
@@ -144,6 +144,15 @@ def test_agents_are_named_in_schema_errors_and_a_flat_box_is_one_error(base):
     lines = str(info.value).splitlines()[1:]
     assert lines == ["  regions.0.box: a box is one [lo, hi] pair per axis, e.g. [[0, 2], [0, 1]], got [0, 1, 0, 2]",
                      "  agents.1.formula: Field required (agent r2)"]
+
+
+def test_numbers_from_yaml_text_and_tuples_from_python(base):
+    """PyYAML reads 1e1 as text: it is still a number; scenarios built in Python may use tuples for boxes."""
+    base["v_max"], base["synthesis"]["timeout"] = "1e1", "3e1"
+    base["workspace"] = ((0, 6), (0, 2))
+    base["regions"][0]["box"] = [(0, 1), (0, 2)]
+    problem = _problem(base)
+    assert problem.system.v_max == 10 and problem.decomposition.n_cells == 12
 
 
 def test_start_of_the_wrong_dimension(base):

@@ -134,7 +134,18 @@ def test_solve_into_a_used_folder_leaves_no_stale_outputs(tmp_path):
     bad = tmp_path / "infeasible.yaml"
     bad.write_text(yaml.safe_dump(data), encoding="utf-8")
     assert main(["solve", str(bad), "--out", str(out)]) == 1
-    assert sorted(p.name for p in out.iterdir()) == ["notes.txt", "plan.json"]
+    assert sorted(p.name for p in out.iterdir()) == [".mitlplan-outputs.json", "notes.txt", "plan.json"]
+
+
+def test_solve_never_removes_files_it_did_not_write(tmp_path):
+    """Only the files listed in the folder's manifest (written by an earlier solve) are removed."""
+    out = tmp_path / "project"
+    out.mkdir()
+    for name in ("report.html", "plan.png", "timing.svg"):
+        (out / name).write_text("the user's own", encoding="utf-8")
+    assert main(["solve", str(EXAMPLES / "two_agents.yaml"), "--out", str(out), "-q"]) == 0
+    for name in ("report.html", "plan.png", "timing.svg"):
+        assert (out / name).read_text(encoding="utf-8") == "the user's own"
 
 
 def test_solve_says_which_figures_it_did_not_write(tmp_path, capsys):

@@ -123,18 +123,28 @@ def _write_outputs(plan, out: str, *, figures: bool, title: str | None = None) -
     return written
 
 
-def _remove_stale_outputs(folder: Path, written: set[str]) -> None:
-    """Remove what an earlier ``solve`` into ``folder`` wrote and this one did not (no stale trajectories or figures
-    beside a new plan.json). Only the names ``solve`` writes are touched."""
-    candidates = {"trajectories.csv", "animation.gif", "report.html"} - written
-    if any(folder.glob("*.png")) or any(folder.glob("*.svg")):
-        from .viz.report import FIGURES
+_MANIFEST = ".mitlplan-outputs.json"  # the files the last solve or demo wrote into its folder
 
-        candidates |= {f"{kind}.{ext}" for kind, _h, _c in FIGURES for ext in ("png", "svg")} - written
-    for name in sorted(candidates):
-        if (folder / name).is_file():
-            (folder / name).unlink()
-            log.info("removed %s (left by an earlier run)", folder / name)
+
+def _remove_stale_outputs(folder: Path, written: set[str]) -> None:
+    """Remove the files the previous ``solve`` into ``folder`` wrote and this one did not (no stale trajectories or
+    figures beside a new plan.json), then record this run's files. Only files listed in the folder's manifest,
+    written by mitlplan itself, are ever removed."""
+    import json
+
+    from .io.results import write_json_atomic
+
+    manifest = folder / _MANIFEST
+    try:
+        before = set(json.loads(manifest.read_text(encoding="utf-8")).get("files", []))
+    except (OSError, ValueError, AttributeError):
+        before = set()
+    for name in sorted(before - written):
+        path = folder / name
+        if Path(name).name == name and path.is_file():  # a plain file name, never a path out of the folder
+            path.unlink()
+            log.info("removed %s (left by an earlier run)", path)
+    write_json_atomic(manifest, {"files": sorted(written)})
 
 
 def _solve(scenario, args) -> int:
@@ -241,10 +251,10 @@ def build_parser() -> argparse.ArgumentParser:
     parser = argparse.ArgumentParser(prog="mitlplan", description=__doc__)
     parser.add_argument("-v", "--verbose", action="count", default=0, help="log the stages (-vv for debug)")
     parser.add_argument("-q", "--quiet", action="store_true", help="no progress bars")
-    # the same two options after the command too (mitlplan solve X -q); SUPPRESS keeps the ones given before it
+    # the same two options after the command too (mitlplan solve X -q), counted apart and added up in main
     common = argparse.ArgumentParser(add_help=False)
-    common.add_argument("-v", "--verbose", action="count", default=argparse.SUPPRESS, help="log the stages")
-    common.add_argument("-q", "--quiet", action="store_true", default=argparse.SUPPRESS, help="no progress bars")
+    common.add_argument("-v", "--verbose", dest="verbose_after", action="count", default=0, help="log the stages")
+    common.add_argument("-q", "--quiet", dest="quiet_after", action="store_true", help="no progress bars")
     sub = parser.add_subparsers(dest="command", required=True)
 
     def command(name: str, **kwargs) -> argparse.ArgumentParser:
@@ -301,6 +311,8 @@ def build_parser() -> argparse.ArgumentParser:
 def main(argv: Sequence[str] | None = None) -> int:
     parser = build_parser()
     args = parser.parse_args(argv)
+    args.verbose += args.verbose_after
+    args.quiet = args.quiet or args.quiet_after
     level = logging.WARNING - 10 * min(args.verbose, 2)
     logging.basicConfig(level=level, format="%(levelname)s %(name)s: %(message)s")
     from .viz.progress import configure

@@ -270,9 +270,11 @@ def _solve(A, B, x0, plan, decomposition, v_max, m, sides, margin, loop_start) -
     cost = np.zeros(nv)
     cost[rho] = 1.0
     bounds = [(None, None)] * nv
-    # every position at a sub-step end inside the workspace's bounding box (shrunk as the cells are), so the
-    # closed loop does not leave a box workspace between samples; a polygon's other sides are checked afterwards
-    pad = margin * min(decomposition.h)
+    # every position at a sub-step end inside the workspace's bounding box, shrunk as the thinnest planned cell is
+    # (a thin cell along the edge stays feasible); this keeps the sub-step ends, not the curved path between them,
+    # inside: the simulation afterwards checks the dense path against the workspace (SimulationResult.exits)
+    widths = [min(hi - lo for lo, hi in decomposition.cell(int(c)).bounds) for c in np.unique(plan[1:])]
+    pad = margin * min([*decomposition.h, *widths])
     for s in range(1, n_sub + 1):
         for i in range(n):
             for a in range(dim):

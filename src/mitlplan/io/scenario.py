@@ -17,13 +17,20 @@ from ..exact import to_fraction
 
 
 def _number(value: object) -> object:
-    """Numbers only: YAML's ``true`` or ``"10"`` is not read as a number."""
+    """A number, or a text that reads as one (PyYAML reads ``1e1`` as text); never ``true``/``false``."""
+    if isinstance(value, str):
+        try:
+            return float(value)
+        except ValueError:
+            pass
     if isinstance(value, bool) or not isinstance(value, int | float):
         raise ValueError(f"expected a number, got {value!r}")
     return value
 
 
 def _count(value: object) -> object:
+    if isinstance(value, str) and value.strip().lstrip("+").isdigit():
+        return int(value)
     if isinstance(value, bool) or not isinstance(value, int):
         raise ValueError(f"expected a whole number, got {value!r}")
     return value
@@ -72,7 +79,8 @@ class RegionSpec(_Strict):
     @field_validator("box", mode="before")
     @classmethod
     def _box_of_pairs(cls, value):
-        if value is None or isinstance(value, list) and all(isinstance(v, list) and len(v) == 2 for v in value):
+        if value is None or isinstance(value, list | tuple) and all(
+                isinstance(v, list | tuple) and len(v) == 2 for v in value):  # fmt: skip
             return value
         raise ValueError(f"a box is one [lo, hi] pair per axis, e.g. [[0, 2], [0, 1]], got {value!r}")
     services: list[str] = Field(default_factory=list)
@@ -190,7 +198,7 @@ class ScenarioSpec(_Strict):
     @field_validator("workspace", mode="before")
     @classmethod
     def _one_workspace_form(cls, value):
-        if isinstance(value, dict) and set(value) == {"polygon"} or isinstance(value, list):
+        if isinstance(value, dict) and set(value) == {"polygon"} or isinstance(value, list | tuple):
             return value
         raise ValueError(f"workspace must be a box [[xmin, xmax], [ymin, ymax], ...] or {{polygon: [[x, y], ...]}}, "
                          f"got {value!r}")  # fmt: skip
