@@ -50,6 +50,14 @@ class Transition:
         return f"{self.source} -> {self.target} ({format_fraction(self.duration)}){act}"
 
 
+def _is_hashable(value: object) -> bool:
+    try:
+        hash(value)
+    except TypeError:
+        return False
+    return True
+
+
 def _read_transition(item: object, index: int) -> Transition:
     if isinstance(item, Transition):
         return item
@@ -142,13 +150,15 @@ class WTS:
         if not initial:
             raise WTSError("a WTS needs at least one initial state")
         for s in initial:
-            if s not in seen:
+            if not _is_hashable(s) or s not in seen:
                 raise WTSError(f"initial state {s!r} is not among the states")
+        if isinstance(self.transitions, (str, bytes, Mapping)) or not isinstance(self.transitions, Iterable):
+            raise WTSError(f"transitions must be a list of (source, target, duration), got {self.transitions!r}")
         transitions = tuple(_read_transition(t, k) for k, t in enumerate(self.transitions))
         out: dict = {s: [] for s in states}
         for k, t in enumerate(transitions):
             for end, role in ((t.source, "source"), (t.target, "target")):
-                if end not in seen:
+                if not _is_hashable(end) or end not in seen:
                     raise WTSError(f"transitions[{k}]: {role} {end!r} is not among the states")
             out[t.source].append(t)
         if not isinstance(self.labels, Mapping):
@@ -159,7 +169,10 @@ class WTS:
                 raise WTSError(f"labels: {s!r} is not among the states")
             if isinstance(value, str):
                 raise WTSError(f"labels[{s!r}] must be a set of atom names, got the string {value!r}")
-            labels[s] = frozenset(value)
+            try:
+                labels[s] = frozenset(value or ())
+            except TypeError:
+                raise WTSError(f"labels[{s!r}] must be a set of atom names, got {value!r}") from None
             for atom in labels[s]:
                 if not is_atom_name(atom):
                     raise WTSError(f"labels[{s!r}]: {atom!r} is not an atom name ([a-z_][A-Za-z0-9_]*, not a keyword)")
