@@ -72,3 +72,17 @@ def test_helpers():
     assert horizon(parse_mitl("G F a")) is None
     assert str(nnf(parse_mitl("!(a U[0,2] F b)"))) == "!a R[0,2] G !b"
     assert str(nnf(parse_mitl("!X[1,2] a"))) == "WX[1,2] !a"
+
+
+@pytest.mark.parametrize(
+    "text, message",
+    [
+        ("F[0,1/0] a", "bad interval bound"),
+        ("(" * 600 + "a" + ")" * 600, "nested too deeply"),
+        ("!" * 600 + "a", "nested too deeply"),
+        (" & ".join(["a"] * 600), "nested too deeply"),
+    ],
+)
+def test_bounds_and_depths_that_fail_give_one_syntax_error(text, message):
+    with pytest.raises(MITLSyntaxError, match=message):
+        parse_mitl(text)

@@ -155,6 +155,21 @@ def test_numbers_from_yaml_text_and_tuples_from_python(base):
     assert problem.system.v_max == 10 and problem.decomposition.n_cells == 12
 
 
+def test_dt_stays_exact_and_a_two_vertex_polygon_is_not_a_box(base):
+    base["abstraction"]["dt"] = 9007199254740993
+    assert parse_scenario(copy.deepcopy(base)).spec.abstraction.dt == "9007199254740993"
+    base["abstraction"]["dt"] = 0.2
+    base["workspace"] = {"polygon": [[0, 6], [0, 2]]}
+    with pytest.raises(ScenarioError, match=r"workspace: a polygon needs >= 3 vertices"):
+        _problem(base)
+
+
+def test_agents_that_are_not_a_list_with_other_errors(base):
+    base["agents"], base["v_max"] = 5, "x"
+    with pytest.raises(ScenarioError, match=r"agents: Input should be a valid list"):
+        parse_scenario(base)
+
+
 def test_start_of_the_wrong_dimension(base):
     base["agents"][1]["start"] = [1, 1, 1]
     with pytest.raises(ScenarioError, match=r"agents\.r2\.start: \[1, 1, 1\] has 3 coordinates; the workspace has 2"):

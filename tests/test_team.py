@@ -14,6 +14,7 @@ from hypothesis import given, settings
 from hypothesis import strategies as st
 
 from mitlplan.cli import main
+from mitlplan.errors import ScenarioError
 from mitlplan.io.scenario import parse_scenario
 from mitlplan.logic.parser import parse_mitl
 from mitlplan.logic.semantics import holds
@@ -157,6 +158,16 @@ def test_solve_says_which_figures_it_did_not_write(tmp_path, capsys):
     bad.write_text(yaml.safe_dump(data), encoding="utf-8")
     assert main(["solve", str(bad), "--out", str(tmp_path / "o"), "--figures"]) == 1
     assert "figures: not written (they need a solved plan; the plan is infeasible)" in capsys.readouterr().out
+
+
+def test_synthesize_checks_its_arguments():
+    scenario = parse_scenario(_data("two_agents"))
+    with pytest.raises(TypeError, match=r"call \.problem\(\) on a Scenario"):
+        synthesize(scenario)
+    with pytest.raises(ScenarioError, match="runs_per_agent must be a whole number >= 1, got 0"):
+        synthesize(scenario.problem(), strategy="paper", runs_per_agent=0)
+    with pytest.raises(TypeError, match="progress must be a callable"):
+        synthesize(scenario.problem(), progress=5)
 
 
 def test_infinite_horizon_lasso():

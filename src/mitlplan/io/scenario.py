@@ -122,7 +122,7 @@ class AbstractionSpec(_Strict):
     True
     """
     lam: Real = Field(ge=0, lt=1, description="share of v_max left for the free part of the transition law")
-    dt: Number | str
+    dt: str  # exact text ("1/10"), written by _exact_dt from a number or a text
     cell_size: Number | list[Number] | None = None
     dmax: Number | None = None
     mode: Literal["certified", "practical"] = "practical"
@@ -215,11 +215,21 @@ class ScenarioSpec(_Strict):
         return self
 
 
+def _polygon(points: list):
+    """A shapely polygon from the ``polygon:`` key's vertices (never read as a box, whatever their number)."""
+    from shapely.geometry import Polygon
+
+    if len(points) < 3 or any(len(p) != 2 for p in points):
+        raise ValueError(f"a polygon needs >= 3 vertices [x, y], got {points!r}")
+    return Polygon([tuple(float(c) for c in p) for p in points])
+
+
 def _format_errors(exc: ValidationError, source: str, data: dict | None = None) -> str:
     """One line per error, ``path: message``; under ``agents.<k>`` the agent's ``name`` is added when the file gives
     one (the problem's own errors name agents: ``agents.r2.start``)."""
     names = {}
-    for k, agent in enumerate((data or {}).get("agents") or []):
+    agents = (data or {}).get("agents")
+    for k, agent in enumerate(agents if isinstance(agents, list) else []):
         if isinstance(agent, dict) and isinstance(agent.get("name"), str):
             names[k] = agent["name"]
     lines = []
@@ -330,11 +340,13 @@ class Scenario:
         names = [a.name for a in spec.agents]
         where = "workspace"
         try:
-            workspace: Any = Box(spec.workspace) if isinstance(spec.workspace, list) else spec.workspace["polygon"]
+            workspace: Any = (Box(spec.workspace) if isinstance(spec.workspace, list) else
+                              _polygon(spec.workspace["polygon"]))  # fmt: skip
             regions = []
             for k, r in enumerate(spec.regions):
                 where = f"regions[{k}]"
-                regions.append(Region(Box(r.box) if r.box is not None else r.polygon, r.services, name=r.name))
+                shape = Box(r.box) if r.box is not None else _polygon(r.polygon)
+                regions.append(Region(shape, r.services, name=r.name))
             where = "abstraction"
             ab = spec.abstraction
             dec = decompose(workspace, regions, dmax=ab.dmax, cell_size=ab.cell_size, progress=progress)

@@ -560,6 +560,8 @@ def atoms(phi: Formula) -> frozenset[str]:
     >>> sorted(atoms(parse_mitl("F[0,2] a & G !b")))
     ['a', 'b']
     """
+    if not isinstance(phi, Formula):
+        raise TypeError(f"not a formula: {phi!r} (see parse_mitl)")
     return frozenset(node.name for node in phi.walk() if isinstance(node, Atom))
 
 
@@ -585,6 +587,8 @@ def horizon(phi: Formula) -> Fraction | None:
     >>> horizon(parse_mitl("F[0.5,1.7] green & G[0,1] F[0,2] a")), horizon(parse_mitl("F a"))
     (Fraction(3, 1), None)
     """
+    if not isinstance(phi, Formula):
+        raise TypeError(f"not a formula: {phi!r} (see parse_mitl)")
     match phi:
         case Atom() | Constant():
             return Fraction(0)

@@ -6,6 +6,7 @@ what was expected; bad intervals (lower > upper, negative or empty) are reported
 
 from __future__ import annotations
 
+import sys
 from functools import lru_cache
 from importlib import resources
 
@@ -127,6 +128,9 @@ def _expected_text(expected) -> str:
     return "; expected " + ", ".join(names)
 
 
+_TOO_DEEP = f"formula nested too deeply for Python's recursion limit ({sys.getrecursionlimit()}); split it up"
+
+
 def parse_mitl(text: str) -> ast.Formula:
     """Parse an MITL formula.
 
@@ -177,7 +181,13 @@ def parse_mitl(text: str) -> ast.Formula:
             raise MITLSyntaxError(inner.message, text=text, position=inner.position) from None
         if isinstance(inner, MITLSyntaxError):
             raise MITLSyntaxError(inner.reason, text=text, position=0) from None
+        if isinstance(inner, ValueError):  # e.g. a bound 1/0 (TimeValueError)
+            raise MITLSyntaxError(f"bad interval bound: {inner}", text=text, position=0) from None
+        if isinstance(inner, RecursionError):
+            raise MITLSyntaxError(_TOO_DEEP, text=text, position=0) from None
         raise
+    except RecursionError:
+        raise MITLSyntaxError(_TOO_DEEP, text=text, position=0) from None
     except UnexpectedCharacters as exc:
         char = text[exc.pos_in_stream] if exc.pos_in_stream < len(text) else ""
         raise MITLSyntaxError(

@@ -516,8 +516,16 @@ def synthesize(
     >>> late.status
     'infeasible'
     """
+    if not isinstance(problem, Problem):
+        hint = " (call .problem() on a Scenario)" if type(problem).__name__ == "Scenario" else ""
+        raise TypeError(f"synthesize needs a Problem{hint}, got {type(problem).__name__}")
     if strategy not in STRATEGIES:
         raise ScenarioError(f"strategy must be one of {', '.join(STRATEGIES)}, got {strategy!r}")
+    for name, value in (("runs_per_agent", runs_per_agent), ("max_combinations", max_combinations)):
+        if isinstance(value, bool) or not isinstance(value, int) or value < 1:
+            raise ScenarioError(f"{name} must be a whole number >= 1, got {value!r}")
+    if progress is not None and not callable(progress):
+        raise TypeError(f"progress must be a callable (or None), got {progress!r}")
     _check_realisation(realisation)
     t0 = time.perf_counter()
     model = problem.team_model()
