@@ -71,7 +71,7 @@ def test_plan_rejects_negative_budgets(capsys):
     assert main(["plan", "examples/paper_wts.yaml", "F green", "--max-states", "-5"]) == 2
     assert "max_states must be None or an int >= 0, got -5" in capsys.readouterr().err
     assert main(["plan", "examples/paper_wts.yaml", "F green", "--timeout", "-1"]) == 2
-    assert "timeout must be None or a number of seconds >= 0, got -1.0" in capsys.readouterr().err
+    assert "timeout must be None or a finite number of seconds >= 0, got -1.0" in capsys.readouterr().err
 
 
 def test_tba_command_formats(tmp_path, capsys):

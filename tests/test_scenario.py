@@ -170,6 +170,22 @@ def test_agents_that_are_not_a_list_with_other_errors(base):
         parse_scenario(base)
 
 
+def test_agent_names_services_timeouts_and_unreadable_files(base, tmp_path):
+    bad = copy.deepcopy(base)
+    bad["agents"][0]["name"], bad["agents"][1]["services"] = "r\n1", ["b", "F a"]
+    bad["synthesis"]["timeout"] = float("inf")
+    with pytest.raises(ScenarioError) as info:
+        parse_scenario(bad)
+    text = str(info.value)
+    assert "agents.0.name: an agent name must be non-empty printable text" in text
+    assert "agents.1.services: service 'F a' is not an atom name" in text
+    assert "synthesis.timeout: Input should be a finite number" in text
+    binary = tmp_path / "binary.yaml"
+    binary.write_bytes(b"name: \xff\xfe")
+    with pytest.raises(ScenarioError, match=r"binary\.yaml: not UTF-8 text"):
+        load_scenario(binary)
+
+
 def test_start_of_the_wrong_dimension(base):
     base["agents"][1]["start"] = [1, 1, 1]
     with pytest.raises(ScenarioError, match=r"agents\.r2\.start: \[1, 1, 1\] has 3 coordinates; the workspace has 2"):

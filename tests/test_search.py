@@ -196,7 +196,7 @@ def test_bad_budgets_are_rejected():
     T = WTS(["a"], ["a"], [("a", "a", 1)])
     with pytest.raises(ValueError, match="max_states must be None or an int >= 0, got -1"):
         find_accepting_run(T, parse_mitl("G true"), max_states=-1)
-    with pytest.raises(ValueError, match="timeout must be None or a number of seconds >= 0, got nan"):
+    with pytest.raises(ValueError, match="timeout must be None or a finite number of seconds >= 0, got nan"):
         find_accepting_run(T, parse_mitl("G true"), timeout=float("nan"))
 
 

@@ -34,7 +34,12 @@ def _read_structured(path: str) -> object:
     file = Path(path)
     if not file.exists():
         raise MitlplanError(f"file {path!r} does not exist")
-    text = file.read_text(encoding="utf-8")
+    try:
+        text = file.read_text(encoding="utf-8")
+    except UnicodeDecodeError as exc:
+        raise MitlplanError(f"{path}: not UTF-8 text ({exc.reason} at byte {exc.start})") from None
+    except OSError as exc:
+        raise MitlplanError(f"{path}: cannot be read ({exc.strerror or exc})") from None
     if file.suffix.lower() in (".yaml", ".yml"):
         import yaml
 

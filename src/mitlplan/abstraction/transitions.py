@@ -115,7 +115,7 @@ def read_dt(dt: object) -> Fraction:
     >>> read_dt("0.2")
     Fraction(1, 5)
     """
-    h = to_fraction(dt, what="dt")
+    h = to_fraction(dt, what="dt", allow_negative=True)
     if h <= 0:
         raise ParameterError(f"dt must be > 0, got {format_fraction(h)}")
     return h

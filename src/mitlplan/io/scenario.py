@@ -105,6 +105,24 @@ class AgentSpec(_Strict):
     services: list[str]
     formula: str
 
+    @field_validator("name")
+    @classmethod
+    def _printable_name(cls, value: str) -> str:
+        if not value.strip() or not value.isprintable():
+            raise ValueError(f"an agent name must be non-empty printable text, got {value!r}")
+        return value
+
+    @field_validator("services")
+    @classmethod
+    def _atom_services(cls, value: list[str]) -> list[str]:
+        from ..logic.ast import is_atom_name
+
+        for service in value:
+            if not is_atom_name(service):
+                raise ValueError(f"service {service!r} is not an atom name a formula can use "
+                                 "([a-z_][A-Za-z0-9_]*, not a keyword)")  # fmt: skip
+        return value
+
 
 class AbstractionSpec(_Strict):
     """The abstraction's parameters: ``lam``, exact ``dt``, the grid (``cell_size`` or ``dmax``), mode, R, bound.
@@ -163,7 +181,7 @@ class SynthesisSpec(_Strict):
     """
     strategy: Literal["auto", "paper", "best_response", "prioritized", "centralized"] = "auto"
     max_states: Count | None = Field(default=2_000_000, gt=0)
-    timeout: Real | None = Field(default=None, gt=0)
+    timeout: Real | None = Field(default=None, gt=0, allow_inf_nan=False)
     runs_per_agent: Count = Field(default=20, gt=0)
     max_combinations: Count = Field(default=2000, gt=0)
     realisation: Literal["auto", "law", "optimal"] = "auto"
@@ -474,6 +492,10 @@ def load_scenario(path: str | Path) -> Scenario:
         data = yaml.safe_load(file.read_text(encoding="utf-8"))
     except yaml.YAMLError as exc:
         raise ScenarioError(f"{path}: not valid YAML: {exc}") from None
+    except UnicodeDecodeError as exc:
+        raise ScenarioError(f"{path}: not UTF-8 text ({exc.reason} at byte {exc.start})") from None
+    except OSError as exc:
+        raise ScenarioError(f"{path}: cannot be read ({exc.strerror or exc})") from None
     return parse_scenario(data, source=str(path))
 
 

@@ -156,7 +156,7 @@ class Problem:
 
     def __post_init__(self) -> None:
         object.__setattr__(self, "agents", tuple(self.agents))
-        object.__setattr__(self, "dt", to_fraction(self.dt, what="dt"))
+        object.__setattr__(self, "dt", to_fraction(self.dt, what="dt", allow_negative=True))
         if self.dt <= 0:
             raise ScenarioError(f"dt must be > 0, got {format_fraction(self.dt)}")
         if isinstance(self.lam, bool) or not isinstance(self.lam, int | float) or not 0 <= self.lam < 1:

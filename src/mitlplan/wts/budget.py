@@ -29,7 +29,7 @@ def check_budget(max_states: object, timeout: object) -> None:
     if timeout is not None and (
         isinstance(timeout, bool) or not isinstance(timeout, (int, float)) or not math.isfinite(timeout) or timeout < 0
     ):
-        raise ValueError(f"timeout must be None or a number of seconds >= 0, got {timeout!r}")
+        raise ValueError(f"timeout must be None or a finite number of seconds >= 0, got {timeout!r}")
 
 
 class Budget:
