@@ -45,8 +45,9 @@ class Box:
     intervals: tuple[tuple[float, float], ...]
 
     def __init__(self, *intervals: Sequence[float]) -> None:
-        if len(intervals) == 1 and intervals[0] and isinstance(intervals[0][0], Sequence):
-            intervals = tuple(intervals[0])  # Box([(0, 1), (0, 2)])
+        one = intervals[0] if len(intervals) == 1 else None
+        if isinstance(one, Sequence) and not isinstance(one, str | bytes) and one and isinstance(one[0], Sequence):
+            intervals = tuple(one)  # Box([(0, 1), (0, 2)])
         iv = _as_intervals(intervals, allow_many=True)
         if iv is None:
             raise GeometryError(f"a Box needs one (lo, hi) pair per axis, got {intervals!r}")
@@ -149,7 +150,10 @@ class Region:
         poly, iv = _as_geometry(shape, f"region {label!r}")
         if isinstance(services, str):
             services = (services,)
-        svc = frozenset(services)
+        try:
+            svc = frozenset(services)
+        except TypeError:
+            raise GeometryError(f"region {label!r}: services must be a set of names, got {services!r}") from None
         for s in svc:
             if not is_atom_name(s):
                 raise GeometryError(f"region {label!r}: services must be non-empty strings that formulas can name "
@@ -263,6 +267,8 @@ def decompose(workspace: object, regions: Iterable[Region] = (), *, dmax: object
     else:
         lo = np.array([iv[0] for iv in ws_iv])  # type: ignore[union-attr]
         hi = np.array([iv[1] for iv in ws_iv])  # type: ignore[union-attr]
+    if isinstance(regions, str | bytes) or not isinstance(regions, Iterable):
+        raise GeometryError(f"regions must be a list of Region, got {regions!r}")
     regions = tuple(regions)
     for k, r in enumerate(regions):
         if not isinstance(r, Region):

@@ -574,6 +574,8 @@ def check_parameters(system: CoupledSystem, *, R: object, lam: object, dmax: obj
     >>> rep.ok, [c.name for c in rep.violated]
     (False, ['boundedness radius', 'time step'])
     """
+    if not isinstance(system, CoupledSystem):
+        raise TypeError(f"system must be a CoupledSystem, got {type(system).__name__}")
     _check_choice(bound, BOUNDS, "bound")
     _check_choice(lipschitz, LIPSCHITZ, "lipschitz")
     r = _read_number(R, "R")

@@ -8,7 +8,7 @@ The column of ``D`` for edge ``(i, j)`` (as given, ``i`` first) has ``+1`` in ro
 
 from __future__ import annotations
 
-from collections.abc import Hashable, Sequence
+from collections.abc import Hashable, Iterable, Sequence
 from dataclasses import dataclass
 
 import networkx as nx
@@ -94,7 +94,14 @@ def read_names(n_agents: object, names: Sequence[Hashable] | None) -> tuple[Hash
         )
     if names is None:
         return tuple(range(n))
+    if isinstance(names, str | bytes) or not isinstance(names, Iterable):
+        raise GraphError(f"names must be a list with one name per agent, got {names!r}")
     names = tuple(names)
+    for name in names:
+        try:
+            hash(name)
+        except TypeError:
+            raise GraphError(f"agent name {name!r} is not hashable (use a string or a number)") from None
     if len(names) != n:
         raise GraphError(f"names has {len(names)} entries, expected one per agent ({n})")
     if len(set(names)) != n:

@@ -15,7 +15,7 @@ from __future__ import annotations
 import logging
 import time
 from collections import Counter
-from collections.abc import Sequence
+from collections.abc import Iterable, Sequence
 from dataclasses import dataclass
 from fractions import Fraction
 from functools import lru_cache
@@ -155,7 +155,17 @@ class Problem:
     transitions: str = "paper"
 
     def __post_init__(self) -> None:
+        if not isinstance(self.system, CoupledSystem):
+            raise TypeError(f"system must be a CoupledSystem, got {type(self.system).__name__}")
+        if not isinstance(self.decomposition, Decomposition):
+            raise TypeError(f"decomposition must be a Decomposition (see decompose), got "
+                            f"{type(self.decomposition).__name__}")  # fmt: skip
+        if isinstance(self.agents, str) or not isinstance(self.agents, Iterable):
+            raise TypeError(f"agents must be a list of AgentTask, got {self.agents!r}")
         object.__setattr__(self, "agents", tuple(self.agents))
+        for k, a in enumerate(self.agents):
+            if not isinstance(a, AgentTask):
+                raise TypeError(f"agents[{k}] must be an AgentTask (or use Problem.build), got {a!r}")
         object.__setattr__(self, "dt", to_fraction(self.dt, what="dt", allow_negative=True))
         if self.dt <= 0:
             raise ScenarioError(f"dt must be > 0, got {format_fraction(self.dt)}")

@@ -525,7 +525,7 @@ class WTS:
             states=data["states"],
             initial=data["initial"],
             transitions=data["transitions"],
-            labels=data.get("labels") or {},
+            labels={} if data.get("labels") is None else data["labels"],
         )
 
     def to_dict(self) -> dict:

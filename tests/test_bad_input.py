@@ -1,0 +1,42 @@
+"""Wrong types given to the public API get one clear error of a ValueError/TypeError kind, naming the value (found
+by fuzzing the API: before, several ended in AttributeError or a numpy message from deep inside)."""
+
+from __future__ import annotations
+
+import numpy as np
+import pytest
+
+from mitlplan import WTS, atoms, horizon
+from mitlplan.abstraction import Box, Region, decompose
+from mitlplan.dynamics import CoupledSystem, check_parameters
+from mitlplan.errors import MitlplanError
+from mitlplan.team.plan import AgentTask, Problem
+
+SYSTEM = CoupledSystem(2, [(0, 1)], v_max=10)
+DEC = decompose([(0, 2), (0, 1)], cell_size=1)
+TASKS = (AgentTask("a", (0.5, 0.5), frozenset(), "true"), AgentTask("b", (1.5, 0.5), frozenset(), "true"))
+
+
+@pytest.mark.parametrize(
+    "call, kind, message",
+    [
+        (lambda: atoms("F a"), TypeError, "not a formula: 'F a'"),
+        (lambda: horizon("F a"), TypeError, "not a formula: 'F a'"),
+        (lambda: Box(5), MitlplanError, r"a Box needs one \(lo, hi\) pair per axis, got \(5,\)"),
+        (lambda: Box(np.array([0, 1])), MitlplanError, "a Box needs one"),
+        (lambda: Region([(0, 1), (0, 1)], 5), MitlplanError, "services must be a set of names, got 5"),
+        (lambda: decompose([(0, 1), (0, 1)], 5, cell_size=1), MitlplanError, "regions must be a list of Region"),
+        (lambda: CoupledSystem(2, [(0, 1)], v_max=1, names=5), MitlplanError, "names must be a list"),
+        (lambda: CoupledSystem(2, [(0, 1)], v_max=1, names=("a", ["b"])), MitlplanError, "is not hashable"),
+        (lambda: check_parameters(None, R=1, lam=0.5), TypeError, "system must be a CoupledSystem"),
+        (lambda: Problem(None, DEC, TASKS, lam=0.5, dt="0.1", horizon=3), TypeError, "system must be a Coupled"),
+        (lambda: Problem(SYSTEM, None, TASKS, lam=0.5, dt="0.1", horizon=3), TypeError, "must be a Decomposition"),
+        (lambda: Problem(SYSTEM, DEC, [1, 2], lam=0.5, dt="0.1", horizon=3), TypeError, r"agents\[0\] must be an"),
+        (lambda: Problem(SYSTEM, DEC, TASKS, lam=0.5, dt=-1, horizon=3), MitlplanError, "dt must be > 0, got -1"),
+        (lambda: WTS.from_dict({"states": ["s"], "initial": ["s"], "transitions": [], "labels": 0}), MitlplanError,
+         "labels must be a mapping"),
+    ],
+)
+def test_wrong_types_get_one_clear_error(call, kind, message):
+    with pytest.raises(kind, match=message):
+        call()
