@@ -20,7 +20,7 @@ from dataclasses import dataclass
 from fractions import Fraction
 
 import numpy as np
-from shapely.geometry import LineString, Point
+import shapely
 
 from ..abstraction.decomposition import Decomposition
 from ..abstraction.transitions import AgentAbstraction, TransitionError, read_lam_dt
@@ -263,20 +263,19 @@ def _read_plan(system: CoupledSystem, decomposition: Decomposition, joint_cells:
     return np.array(plan, dtype=np.int64).reshape(len(plan), system.n_agents)
 
 
-def _first_exit(decomposition: Decomposition, path: np.ndarray, tol: float = 1e-9) -> int | None:
+def _first_exit(decomposition: Decomposition, path: np.ndarray, room, tol: float = 1e-9) -> int | None:
     """Index of the first dense sample of ``path`` outside the workspace, or of the start of the first segment
-    between two samples that leaves it (a non-convex polygon); ``None`` when the path stays inside."""
+    between two samples that leaves it (``room``: a polygon workspace grown by ``tol``, None for a box, which is
+    convex, so segments between inside points stay inside); ``None`` when the path stays inside."""
     lo, hi = np.asarray(decomposition.lo), np.asarray(decomposition.hi)
     outside = ((path < lo - tol) | (path > hi + tol)).any(axis=1)
     if outside.any():
         return int(np.argmax(outside))
-    if decomposition.workspace_is_box or decomposition.workspace is None:
-        return None  # a box is convex: segments between inside points stay inside
-    room = decomposition.workspace.buffer(tol)
-    for j, (a, b) in enumerate(zip(path[:-1], path[1:], strict=True)):
-        if not room.covers(LineString([a, b]) if (a != b).any() else Point(a)):
-            return j
-    return None
+    if room is None or len(path) < 2:
+        return None
+    segments = shapely.linestrings(np.stack([path[:-1], path[1:]], axis=1))  # all segments at once
+    left = ~shapely.covers(room, segments)
+    return int(np.argmax(left)) if left.any() else None
 
 
 def _crossed(decomposition: Decomposition, path: np.ndarray) -> tuple[int, ...]:
@@ -428,8 +427,10 @@ def _result(system: CoupledSystem, decomposition: Decomposition, plan: np.ndarra
     for k, vk in enumerate(vs):
         ratio[k] = np.linalg.norm(vk, axis=2).max(axis=0) / system.v_max
     crossed = tuple(tuple(_crossed(decomposition, xk[:, i, :]) for i in range(system.n_agents)) for xk in xs)
+    room = None if decomposition.workspace_is_box or decomposition.workspace is None else (
+        decomposition.workspace.buffer(1e-9))  # fmt: skip
     exits = tuple((k, i, float(ts[k][j])) for k, xk in enumerate(xs) for i in range(system.n_agents)
-                  if (j := _first_exit(decomposition, xk[:, i, :])) is not None)  # fmt: skip
+                  if (j := _first_exit(decomposition, xk[:, i, :], room)) is not None)  # fmt: skip
     return SimulationResult(
         t=np.concatenate(ts) if ts else np.array([0.0]),
         x=np.concatenate(xs) if xs else samples_arr[:1].copy(),

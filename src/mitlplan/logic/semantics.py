@@ -20,6 +20,7 @@ index exists within that copy).
 
 from __future__ import annotations
 
+import functools
 import math
 from fractions import Fraction
 
@@ -51,6 +52,12 @@ class _Trace:
         self.period = int(word.period * self.scale) if word.period is not None else 0
         self.m = len(letters)
 
+    @functools.cached_property
+    def longest_step(self) -> int:
+        """The longest delay between two consecutive positions of the lasso, the wrap-around one included."""
+        steps = [b - a for a, b in zip(self.times, self.times[1:], strict=False)]
+        return max([*steps, self.period - (self.times[-1] - self.times[self.prefix_len])])
+
     def ticks(self, value: Fraction) -> int:
         return int(value * self.scale)
 
@@ -77,8 +84,7 @@ class _Trace:
         hi = None if interval.hi is None else interval.hi * scale
         lo_closed, hi_closed = interval.lo_closed, interval.hi_closed
         if next_step:
-            steps = [b - a for a, b in zip(self.times, self.times[1:], strict=False)]
-            cap = max([*steps, period - (self.times[-1] - self.times[self.prefix_len])]) + 1
+            cap = self.longest_step + 1
             if lo >= cap:  # no step is that long: never met, as [cap, cap] is never met
                 lo, hi, lo_closed, hi_closed = cap, cap, True, True
             elif hi is None or hi > cap:

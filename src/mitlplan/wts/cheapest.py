@@ -69,6 +69,7 @@ def cheapest_lasso(
     True
     """
     goals = recurrent_goals(formula)
+    moves = _move_table(system, scale)
     order = itertools.count()
     # path tree: node -> (state, parent node, ticks into it, action into it)
     tree: list[tuple] = []
@@ -95,7 +96,7 @@ def cheapest_lasso(
         if popped > MAX_PATHS:
             return "budget"
         states = [tree[n][0] for n in path]
-        for (target, ticks), action in _moves(system, states[-1], scale).items():
+        for (target, ticks), action in moves(states[-1]).items():
             if tau + ticks >= bound:
                 continue
             for j, s in enumerate(states):
@@ -113,6 +114,7 @@ def enumerable(system, scale: int, bound: int) -> bool:
     wts = getattr(system, "wts", None)
     if wts is None or len(wts.states) > MAX_STATES:
         return False
+    moves = _move_table(system, scale)
     pending: dict[int, dict] = {0: dict.fromkeys(system.initial_states(), 1)}
     times = [0]
     total = 0
@@ -122,7 +124,7 @@ def enumerable(system, scale: int, bound: int) -> bool:
             total += count
             if total > MAX_PATHS:
                 return False
-            for target, ticks in _moves(system, state, scale):
+            for target, ticks in moves(state):
                 if tau + ticks < bound:
                     if tau + ticks not in pending:
                         pending[tau + ticks] = {}
@@ -132,16 +134,24 @@ def enumerable(system, scale: int, bound: int) -> bool:
     return True
 
 
-def _moves(system, state, scale: int) -> dict:
-    """``(target, ticks) -> action`` of the transitions leaving ``state``, one per target and duration (the
-    first action: transitions that differ only in their action give the same timed word)."""
-    out: dict = {}
-    for target, duration, action in system.successors(state):
-        ticks = duration * scale
-        if ticks.denominator != 1:
-            raise ValueError(f"duration {duration} is not a whole number of ticks at scale {scale}")
-        out.setdefault((target, int(ticks)), action)
-    return out
+def _move_table(system, scale: int):
+    """``moves(state)``: ``(target, ticks) -> action`` of the transitions leaving ``state``, one per target and
+    duration (the first action: transitions that differ only in their action give the same timed word), computed
+    once per state."""
+    table: dict = {}
+
+    def moves(state) -> dict:
+        found = table.get(state)
+        if found is None:
+            found = table[state] = {}
+            for target, duration, action in system.successors(state):
+                ticks = duration * scale
+                if ticks.denominator != 1:
+                    raise ValueError(f"duration {duration} is not a whole number of ticks at scale {scale}")
+                found.setdefault((target, int(ticks)), action)
+        return found
+
+    return moves
 
 
 def lasso_word(states: list, edges: list, loop_start: int, label, scale: int) -> TimedWord:
