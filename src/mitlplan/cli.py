@@ -34,12 +34,9 @@ def _read_structured(path: str) -> object:
     file = Path(path)
     if not file.exists():
         raise MitlplanError(f"file {path!r} does not exist")
-    try:
-        text = file.read_text(encoding="utf-8")
-    except UnicodeDecodeError as exc:
-        raise MitlplanError(f"{path}: not UTF-8 text ({exc.reason} at byte {exc.start})") from None
-    except OSError as exc:
-        raise MitlplanError(f"{path}: cannot be read ({exc.strerror or exc})") from None
+    from .io.results import read_text
+
+    text = read_text(file, MitlplanError)
     if file.suffix.lower() in (".yaml", ".yml"):
         import yaml
 
@@ -194,8 +191,11 @@ def _note_missing_figures(plan, figures: bool) -> None:
     if plan.status != "solved":
         print(f"figures: not written (they need a solved plan; the plan is {plan.status})")
     elif plan.problem.decomposition.dim != 2:
-        print(f"figures: workspace, plan, reach and the animation need a 2-D workspace (this one has "
-              f"{plan.problem.decomposition.dim} axes); timing, inputs and report.html written")  # fmt: skip
+        from .viz.report import FIGURES, SPATIAL
+
+        spatial = ", ".join(kind for kind, _h, _c in FIGURES if kind in SPATIAL)
+        print(f"figures: {spatial} and the animation need a 2-D workspace (this one has "
+              f"{plan.problem.decomposition.dim} axes); the others and report.html written")  # fmt: skip
 
 
 def _cmd_solve(args: argparse.Namespace) -> int:

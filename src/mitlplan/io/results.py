@@ -8,6 +8,24 @@ import tempfile
 from pathlib import Path
 
 
+def read_text(path: str | os.PathLike, error: type[Exception]) -> str:
+    """The UTF-8 text of ``path``; an unreadable or non-UTF-8 file raises ``error`` naming the file.
+
+    Examples
+    --------
+    >>> read_text("/nonexistent/file.yaml", ValueError)
+    Traceback (most recent call last):
+    ...
+    ValueError: /nonexistent/file.yaml: cannot be read (No such file or directory)
+    """
+    try:
+        return Path(path).read_text(encoding="utf-8")
+    except UnicodeDecodeError as exc:
+        raise error(f"{path}: not UTF-8 text ({exc.reason} at byte {exc.start})") from None
+    except OSError as exc:
+        raise error(f"{path}: cannot be read ({exc.strerror or exc})") from None
+
+
 def _umask_mode() -> int:
     """The mode a plain ``open()`` would create files with (0666 minus the umask); mkstemp would give 0600."""
     mask = os.umask(0)

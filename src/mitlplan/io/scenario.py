@@ -14,6 +14,7 @@ from pydantic import BaseModel, BeforeValidator, ConfigDict, Field, ValidationEr
 
 from ..errors import MitlplanError, ScenarioError
 from ..exact import to_fraction
+from .results import read_text
 
 
 def _number(value: object) -> object:
@@ -488,14 +489,11 @@ def load_scenario(path: str | Path) -> Scenario:
     file = Path(path)
     if not file.exists():
         raise ScenarioError(f"scenario file {str(path)!r} does not exist")
+    text = read_text(file, ScenarioError)
     try:
-        data = yaml.safe_load(file.read_text(encoding="utf-8"))
+        data = yaml.safe_load(text)
     except yaml.YAMLError as exc:
         raise ScenarioError(f"{path}: not valid YAML: {exc}") from None
-    except UnicodeDecodeError as exc:
-        raise ScenarioError(f"{path}: not UTF-8 text ({exc.reason} at byte {exc.start})") from None
-    except OSError as exc:
-        raise ScenarioError(f"{path}: cannot be read ({exc.strerror or exc})") from None
     return parse_scenario(data, source=str(path))
 
 

@@ -149,7 +149,7 @@ class Atom(Formula):
     precedence = 9
 
     def __post_init__(self) -> None:
-        if not isinstance(self.name, str) or not ATOM_PATTERN.match(self.name) or self.name in KEYWORDS:
+        if not is_atom_name(self.name):
             raise MITLSyntaxError(
                 f"atom name {self.name!r} is not valid: expected [a-z_][A-Za-z0-9_]* and not a keyword"
             )

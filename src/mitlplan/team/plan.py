@@ -34,7 +34,15 @@ from ..logic import ast
 from ..logic.semantics import holds
 from ..logic.words import TimedWord
 from .result import AgentReport, TeamPlan, _number, met_time  # noqa: F401 - re-exported
-from .synthesis import STRATEGIES, JointRun, TeamModel, consistency_violations, reachable_cells, synthesize_team
+from .synthesis import (
+    STRATEGIES,
+    JointRun,
+    TeamModel,
+    consistency_violations,
+    post_of_cells,
+    reachable_cells,
+    synthesize_team,
+)
 
 log = logging.getLogger(__name__)
 
@@ -703,14 +711,9 @@ def _ever_reachable(model: TeamModel, max_steps: int = 10_000) -> list[list[froz
         grown = False
         for i in range(model.n_agents):
             specs = tuple(reach[j][k] for j in model.neighbors[i])
-            cells = set(reach[i][k])
-            if model.post_union is not None:
-                cells |= model.post_union(i, reach[i][k], specs)
-            else:
-                for cell in reach[i][k]:
-                    cells |= model.post(i, cell, specs)
+            cells = reach[i][k] | post_of_cells(model, i, reach[i][k], specs)
             grown |= len(cells) > len(reach[i][k])
-            reach[i].append(frozenset(cells))
+            reach[i].append(cells)
         if not grown:
             break
     return reach

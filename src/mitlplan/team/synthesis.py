@@ -273,18 +273,23 @@ def reachable_cells(model: TeamModel, horizon: int, *, budget: Budget | None = N
     for k in range(horizon):
         for i in range(model.n_agents):
             specs = tuple(reach[j][k] for j in model.neighbors[i])
-            if budget is not None:
-                budget.check_time()
-            if model.post_union is not None:
-                reach[i].append(frozenset(model.post_union(i, reach[i][k], specs)))
-                continue
-            nxt: set = set()
-            for cell in reach[i][k]:
-                if budget is not None:
-                    budget.check_time()
-                nxt |= model.post(i, cell, specs)
-            reach[i].append(frozenset(nxt))
+            reach[i].append(post_of_cells(model, i, reach[i][k], specs, budget=budget))
     return reach
+
+
+def post_of_cells(model: TeamModel, i: int, cells: frozenset, specs: tuple, *, budget: Budget | None = None
+                  ) -> frozenset:  # fmt: skip
+    """The union of ``Post_i(cell, specs)`` over ``cells`` (``model.post_union`` when the model has it)."""
+    if budget is not None:
+        budget.check_time()
+    if model.post_union is not None:
+        return frozenset(model.post_union(i, cells, specs))
+    nxt: set = set()
+    for cell in cells:
+        if budget is not None:
+            budget.check_time()
+        nxt |= model.post(i, cell, specs)
+    return frozenset(nxt)
 
 
 # ------------------------------------------------------------------------------------------- one agent

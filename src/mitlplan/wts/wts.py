@@ -140,11 +140,10 @@ class WTS:
             raise WTSError("a WTS needs at least one state")
         seen: set = set()
         for s in states:
-            try:
-                if s in seen:
-                    raise WTSError(f"state {s!r} is listed twice")
-            except TypeError:
-                raise WTSError(f"state {s!r} is not hashable") from None
+            if not _is_hashable(s):
+                raise WTSError(f"state {s!r} is not hashable")
+            if s in seen:
+                raise WTSError(f"state {s!r} is listed twice")
             seen.add(s)
         initial = tuple(self.initial)
         if not initial:
