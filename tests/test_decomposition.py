@@ -72,6 +72,12 @@ def test_boundary_rule_on_grid_lines_and_region_boundaries():
     assert d2.labels(d2.cell_at((0.5000001, 0.25))) == frozenset()
     with pytest.raises(GeometryError, match="outside the workspace"):
         d2.cell_at((3, 0))
+    # inside one cut box, pieces follow the label sets in the order they first occur (docs/abstraction.md):
+    # with [C {b}, A {a}, B {b}], the side shared by A and B goes to B's piece, as {b} occurs first
+    a, b, c = Region([(0, 1), (0, 1)], {"a"}), Region([(1, 2), (0, 1)], {"b"}), Region([(3, 4), (0, 1)], {"b"})
+    for regions, expected in (([a, b], {"a"}), ([c, a, b], {"b"})):
+        d3 = decompose([(0, 4), (0, 1)], regions, cell_size=4)
+        assert d3.labels(d3.cell_at((1, 0.5))) == expected
     assert d2.find_cell((3, 0)) is None and d2.cells_at([(3, 0)])[0] == -1
 
 

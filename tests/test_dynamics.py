@@ -100,6 +100,8 @@ def test_named_agents_and_name_edges():
         ((3, [(0, 1), (1, 2)], -1), "v_max"),
         ((1, [], 1), ">= 2"),
         ((3, [(0, 1, 2)], 1), "pair"),
+        ((3, [(0, 1), (1, 2.0)], 1), r"2\.0 is not an agent"),
+        ((3, [(0, 1), (True, 2)], 1), "True is not an agent"),
     ],
 )
 def test_errors(args, match):

@@ -88,6 +88,18 @@ def test_start_outside_workspace(base):
         _problem(base)
 
 
+def test_region_errors_name_the_region_path(base):
+    outside = yaml.safe_load(yaml.safe_dump(base))
+    outside["regions"][1]["box"] = [[5, 7], [0, 2]]
+    with pytest.raises(ScenarioError, match=r"^tiny\.yaml: regions\[1\]: region 'right' extends outside"):
+        _problem(outside)
+    overlap = yaml.safe_load(yaml.safe_dump(base))
+    overlap["regions"][1]["box"] = [[0.5, 2], [0, 2]]
+    with pytest.raises(ScenarioError, match=r"^tiny\.yaml: regions\[1\]: regions 'left' \{a\} and 'right' \{b\} "
+                                            r"overlap"):  # fmt: skip
+        _problem(overlap)
+
+
 def test_horizon_shorter_than_formula_window(base):
     base["horizon"] = 4
     with pytest.raises(ScenarioError, match=r"agents\.r1\.formula F\[0\.2,1\.2\] a has time horizon 1\.2 but the plan "

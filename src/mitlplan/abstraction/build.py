@@ -272,7 +272,7 @@ def decompose(workspace: object, regions: Iterable[Region] = (), *, dmax: object
     regions = tuple(regions)
     for k, r in enumerate(regions):
         if not isinstance(r, Region):
-            raise GeometryError(f"regions[{k}] must be a Region, got {type(r).__name__}")
+            raise GeometryError(f"regions[{k}] must be a Region, got {type(r).__name__}", regions=(k,))
         if r.dim != dim:
             raise GeometryError(f"region {r.name or k!r} is {r.dim}-dimensional, the workspace {dim}-dimensional")
     n, h = _grid(lo, hi, d, cell_size)
@@ -334,7 +334,7 @@ def _build_2d(ws: Polygon, regions: tuple[Region, ...], lo: np.ndarray, n: np.nd
         if outside > 1e-9 * r.geometry.area:
             raise GeometryError(
                 f"region {_region_name(regions, k)} extends outside the workspace (area {outside:.6g} of "
-                f"{r.geometry.area:.6g} outside)"
+                f"{r.geometry.area:.6g} outside)", regions=(k,)
             )
     for a in range(len(regions)):
         for b in range(a + 1, len(regions)):
@@ -345,7 +345,7 @@ def _build_2d(ws: Polygon, regions: tuple[Region, ...], lo: np.ndarray, n: np.nd
                     raise GeometryError(
                         f"regions {_region_name(regions, a)} {{{', '.join(sorted(ra.services))}}} and "
                         f"{_region_name(regions, b)} {{{', '.join(sorted(rb.services))}}} overlap (area {overlap:.6g})"
-                        " with different services; every cell must have one label set"
+                        " with different services; every cell must have one label set", regions=(a, b)
                     )
     groups = [shapely.union_all([regions[k].geometry for k in mem]) if mem else None for mem in members]
     nx_, ny_ = int(n[0]), int(n[1])
@@ -435,10 +435,12 @@ def _build_boxes(regions: tuple[Region, ...], lo: np.ndarray, hi: np.ndarray, n:
     label_sets, _ = _label_groups(regions)
     for k, r in enumerate(regions):
         if r.intervals is None:
-            raise GeometryError(f"region {_region_name(regions, k)}: in {dim} dimensions regions must be boxes")
+            raise GeometryError(f"region {_region_name(regions, k)}: in {dim} dimensions regions must be boxes",
+                                regions=(k,))  # fmt: skip
         for a, (rl, rh) in enumerate(r.intervals):
             if rl < lo[a] - 1e-12 or rh > hi[a] + 1e-12:
-                raise GeometryError(f"region {_region_name(regions, k)} extends outside the workspace on axis {a}")
+                raise GeometryError(f"region {_region_name(regions, k)} extends outside the workspace on axis {a}",
+                                    regions=(k,))  # fmt: skip
     for a_ in range(len(regions)):
         for b_ in range(a_ + 1, len(regions)):
             ra, rb = regions[a_], regions[b_]
@@ -447,7 +449,7 @@ def _build_boxes(regions: tuple[Region, ...], lo: np.ndarray, hi: np.ndarray, n:
             ):
                 raise GeometryError(
                     f"regions {_region_name(regions, a_)} and {_region_name(regions, b_)} overlap with different "
-                    "services; every cell must have one label set"
+                    "services; every cell must have one label set", regions=(a_, b_)
                 )
     total = int(np.prod(n))
     box_label = np.zeros(total, dtype=np.int32)

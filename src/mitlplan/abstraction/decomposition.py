@@ -7,9 +7,9 @@ AP_cell_decomposition); agent ``i`` sees the labels ``Lambda_i = labels cap Sigm
 Layout. The workspace's bounding box is split into ``n_1 x ... x n_d`` equal grid boxes (half-open per axis,
 ``[lo + k h, lo + (k+1) h)``, the last one closed at the workspace's upper face). A grid box that lies inside one
 region (or inside none) is one cell; a box met by a region boundary (or by the boundary of a polygonal workspace) is
-cut into *pieces*: the parts inside each region, in the order the regions were given, then the remainder; each
-connected polygon is a cell. Cell ids run over the grid boxes in C order (last axis fastest) and, within a box, over
-its pieces in that order.
+cut into *pieces*: the parts inside each label set's regions (the regions with the same services together), the
+label sets in the order they first occur among the regions, then the remainder; each connected polygon is a cell.
+Cell ids run over the grid boxes in C order (last axis fastest) and, within a box, over its pieces in that order.
 
 Boundary rule (every point of the workspace is in exactly one cell): a point belongs to the grid box given by the
 half-open rule above, and within that box to the first piece whose closure contains it (regions before the
@@ -38,6 +38,9 @@ from .balls import BallQueries
 class GeometryError(MitlplanError, ValueError):
     """A workspace, region or point that does not fit a cell decomposition (the message names it).
 
+    ``regions`` holds the positions (in the list given to :func:`decompose`) of the regions at fault, if any, so
+    that a scenario file can name the path of the bad value.
+
     Examples
     --------
     >>> try:
@@ -45,7 +48,16 @@ class GeometryError(MitlplanError, ValueError):
     ... except ValueError as exc:
     ...     print(type(exc).__name__, "|", exc)
     GeometryError | give dmax (the largest cell diameter) or cell_size (the grid box side)
+    >>> try:
+    ...     decompose([(0, 1), (0, 1)], [Region([(0, 2), (0, 1)], "a")], cell_size=1)
+    ... except GeometryError as exc:
+    ...     print(exc.regions, "|", exc)
+    (0,) | region regions[0] extends outside the workspace (area 1 of 2 outside)
     """
+
+    def __init__(self, *args: object, regions: tuple[int, ...] = ()) -> None:
+        super().__init__(*args)
+        self.regions = tuple(regions)
 
 
 @dataclass(frozen=True)

@@ -154,7 +154,7 @@ def read_edges(edges: object, names: tuple[Hashable, ...]) -> tuple[tuple[int, i
             raise GraphError(f"edges[{k}] must be a pair (i, j), got {edge!r}")
         pair = []
         for end in edge:
-            if end in index and not (isinstance(end, bool)):
+            if end in index and _same_kind(names[index[end]], end):
                 pair.append(index[end])
             elif names_are_indices or isinstance(end, bool):
                 raise GraphError(
@@ -178,6 +178,15 @@ def read_edges(edges: object, names: tuple[Hashable, ...]) -> tuple[tuple[int, i
         seen[key] = k
         result.append((i, j))
     return tuple(result)
+
+
+def _same_kind(name: object, end: object) -> bool:
+    """Whether an edge end equal to an agent's name also has its kind (``2.0`` or ``True`` is not the index 2 or 1)."""
+    if isinstance(end, bool) or isinstance(name, bool):
+        return isinstance(end, bool) and isinstance(name, bool)
+    if isinstance(name, int | np.integer):
+        return isinstance(end, int | np.integer)
+    return isinstance(end, type(name)) or isinstance(name, type(end))
 
 
 def incidence_matrix(n: int, edges: Sequence[tuple[int, int]]) -> np.ndarray:

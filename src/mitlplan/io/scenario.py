@@ -387,6 +387,8 @@ class Scenario:
         except ScenarioError as exc:
             raise ScenarioError(f"{self.source}: {exc}") from None
         except (MitlplanError, ValueError) as exc:
+            if where == "abstraction" and getattr(exc, "regions", ()):  # a region at fault: name its path
+                where = f"regions[{exc.regions[-1]}]"
             raise ScenarioError(f"{self.source}: {where}: {exc}") from None
 
     def synthesis_options(self) -> dict:
