@@ -2,6 +2,8 @@
 
 import io
 import json
+import subprocess
+import sys
 
 from mitlplan import WTS, parse_mitl, search_accepting_run
 from mitlplan.cli import main
@@ -17,6 +19,19 @@ def test_plan_prints_run_and_writes_json(tmp_path, capsys):
     data = json.loads(out.read_text())
     assert data["status"] == "found" and data["states"] == ["s0", "s1"] and data["cost"] == "3"
     assert data["times"] == ["0", "1"] and data["loop_start"] == 0
+
+
+def test_plan_json_onto_a_directory_is_one_clear_error(tmp_path, capsys):
+    assert main(["plan", "examples/paper_wts.yaml", "G F green", "--json", str(tmp_path)]) == 2
+    err = capsys.readouterr().err
+    assert f"is a directory, expected a file path: '{tmp_path}'" in err and "Traceback" not in err
+    assert list(tmp_path.iterdir()) == []  # no temporary file left behind
+
+
+def test_python_dash_m_runs_the_command_line():
+    done = subprocess.run([sys.executable, "-m", "mitlplan", "parse", "F[0,1] a"], capture_output=True, text=True,
+                          check=False)  # fmt: skip
+    assert done.returncode == 0 and "horizon:  1" in done.stdout
 
 
 def test_plan_infeasible_exit_code(capsys):

@@ -51,6 +51,8 @@ def test_exact_endpoints():
         ("F[1,1) a", "empty", 1),
         ("a &", "end of formula", 3),
         ("F[0,1] inf", "keyword", 7),
+        ("a & G[0,1] b & F[3/0,4] c", "bad interval bound.*'3/0'", 17),
+        ("F[0,0/0] a", "bad interval bound.*'0/0'", 4),
     ],
 )
 def test_syntax_errors(text, message, position):

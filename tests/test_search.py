@@ -185,6 +185,17 @@ def test_finite_horizon_ties_go_to_fewer_transitions():
     assert run.states == ("s2", "s2", "s0") and run.cost == Fraction(5, 2)
 
 
+def test_a_finite_run_shorter_than_a_weak_formula_warns():
+    """G[0,5] !red holds on the one-position word of s0 (G is weak at the end), but no longer run meets it."""
+    T = WTS(["s0", "s1"], ["s0"], [("s0", "s1", 1), ("s1", "s1", 1)], {"s1": {"red"}})
+    with pytest.warns(UserWarning, match=r"ends at time 0, before the formula's time horizon \(5\).*G\[0,5\] !red"):
+        run = find_accepting_run(T, parse_mitl("G[0,5] !red"), horizon=10)
+    assert run.states == ("s0",) and find_accepting_run(T, parse_mitl("G[0,5] !red")) is None
+    with warnings.catch_warnings():  # F and U are strong: a short word that meets F[0,3] red keeps meeting it
+        warnings.simplefilter("error")
+        assert find_accepting_run(T, parse_mitl("F[0,3] red"), horizon=10).states == ("s0", "s1")
+
+
 def test_warnings_point_at_the_callers_line():
     T = WTS(["a"], ["a"], [("a", "a", 1)])
     with pytest.warns(UserWarning, match="label no state") as caught:

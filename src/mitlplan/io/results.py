@@ -2,6 +2,7 @@
 
 from __future__ import annotations
 
+import errno
 import json
 import os
 import tempfile
@@ -97,6 +98,8 @@ def write_bytes_atomic(path: str | os.PathLike, data: bytes) -> Path:
     b'\x00\x01'
     """
     target = Path(path)
+    if target.is_dir():  # say so here: os.replace would name the temporary file
+        raise IsADirectoryError(errno.EISDIR, "is a directory, expected a file path", str(target))
     target.parent.mkdir(parents=True, exist_ok=True)
     fd, tmp = tempfile.mkstemp(prefix=f".{target.name}.", dir=target.parent)
     try:

@@ -58,7 +58,11 @@ class _ToAST(Transformer):
     def bound(self, *parts: Token):
         if len(parts) == 2:
             raise _IntervalError("interval bounds must be >= 0, got a negative bound", parts[0].start_pos)
-        return (to_fraction(str(parts[0]), what="interval bound"), parts[0].start_pos)
+        try:
+            value = to_fraction(str(parts[0]), what="interval bound")
+        except ValueError as exc:  # e.g. a bound 3/0 (TimeValueError): point at the bound
+            raise _IntervalError(f"bad interval bound: {exc}", parts[0].start_pos) from None
+        return (value, parts[0].start_pos)
 
     def infinity(self, tok: Token):
         return (None, tok.start_pos)

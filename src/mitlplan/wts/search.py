@@ -600,7 +600,9 @@ def search_accepting_run(
     TypeError
         If ``phi`` is not a formula.
     ValueError
-        For a bad ``horizon``, or an implicit system without ``durations``.
+        For a bad ``horizon`` or ``method``, an implicit system without ``durations``, or ``method="dense"`` where
+        the dense search does not apply (an implicit system, a ``horizon``, or a product beyond its limits of
+        automaton states, nodes or edges; the message says which).
     SearchBudgetExceeded
         When the budget is exceeded.
 
@@ -663,6 +665,7 @@ def search_accepting_run(
         if path is None:
             return SearchResult("infeasible", None, budget.stats(scale=scale, method="on-the-fly"))
         run = build_run(product.label, scale, path, None, None, phi)
+        _warn_short_run(phi, run.times[-1])
     stats = budget.stats(scale=scale, method="on-the-fly" if horizon is not None else used, **extra)
     run = Run(**{**run.__dict__, "stats": stats})
     log.info("found a run of cost %s after %d product states", format_fraction(run.cost), stats["product_states"])
@@ -755,6 +758,8 @@ def find_accepting_run(
     ------
     SearchBudgetExceeded
         When the budget is exceeded.
+    ValueError
+        As :func:`search_accepting_run` (bad arguments, or ``method="dense"`` where it does not apply).
 
     Examples
     --------
@@ -776,6 +781,26 @@ def _warn_unused_atoms(wts: WTS, phi: ast.Formula) -> None:
     missing = sorted(ast.atoms(phi) - wts.atoms())
     if missing:
         warn_user(f"atoms {missing} of the formula label no state of the WTS (they are always false)")
+
+
+def _warn_short_run(phi: ast.Formula, end: Fraction) -> None:
+    """Warn when a finite run ends before the formula's (finite) time horizon and the formula has a weak part.
+
+    A finite word that satisfies a formula built from atoms, ``&``, ``|``, ``X``, ``F`` and ``U`` (in negation
+    normal form) keeps satisfying it when extended; with ``G``, ``R`` or ``WX`` (weak on finite words) a longer run
+    may not, so the verdict on the short word is not the infinite reading.
+    """
+    h = ast.horizon(phi)
+    if h is None or end >= h:
+        return
+    weak = next((node for node in ast.nnf(phi).walk() if isinstance(node, ast.Always | ast.Release | ast.WeakNext)),
+                None)  # fmt: skip
+    if weak is not None:
+        warn_user(
+            f"the run found ends at time {format_fraction(end)}, before the formula's time horizon "
+            f"({format_fraction(h)}): its finite word meets {weak} only weakly (G, R and WX hold at the end of a "
+            "finite word), so a longer run may violate the formula"
+        )
 
 
 def _warn_short_horizon(wts: WTS, phi: ast.Formula, horizon: int) -> None:

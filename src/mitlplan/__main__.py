@@ -1,0 +1,7 @@
+"""``python -m mitlplan``: the same command line as the ``mitlplan`` script (:mod:`mitlplan.cli`)."""
+
+import sys
+
+from .cli import main
+
+sys.exit(main())
