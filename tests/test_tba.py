@@ -219,3 +219,13 @@ def test_tba_from_mitl_names_the_unsupported_subformula():
 def test_unsatisfiable_formula_gives_an_empty_language():
     A = tba_from_mitl("a & !a")
     assert not A.accepts(TimedWord.finite([({"a"}, 0)])) and not A.accepts(TimedWord.finite([(set(), 0)]))
+
+
+def test_main_automata_names_are_importable_from_the_package():
+    import mitlplan.automata as automata
+    from mitlplan.automata.from_mitl import tba_from_mitl as direct
+
+    assert automata.tba_from_mitl is direct and automata.TBA.__module__ == "mitlplan.automata.tba"
+    assert all(getattr(automata, name) is not None for name in automata.__all__)
+    with pytest.raises(AttributeError, match="no attribute 'nothing'"):
+        automata.nothing  # noqa: B018

@@ -50,6 +50,7 @@ from ..wts.search import (
     TransitionSystem,
     WTSView,
     _warn_short_horizon,
+    _warn_short_run,
     build_run,
     finite_search,
     lasso_search,
@@ -531,6 +532,8 @@ def search_accepting_run_tba(
         if path is None:
             return SearchResult("infeasible", None, budget.stats(scale=scale))
         run = build_run(product.label, product.scale, path, None, None, tba.formula)
+        if tba.formula is not None:
+            _warn_short_run(tba.formula, run.times[-1])
     stats = budget.stats(scale=scale, **extra)
     run = Run(**{**run.__dict__, "stats": stats})
     stats = {**stats, "tba_locations": tuple(n[1] for n, _, _ in path),
