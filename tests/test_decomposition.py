@@ -78,6 +78,12 @@ def test_boundary_rule_on_grid_lines_and_region_boundaries():
     for regions, expected in (([a, b], {"a"}), ([c, a, b], {"b"})):
         d3 = decompose([(0, 4), (0, 1)], regions, cell_size=4)
         assert d3.labels(d3.cell_at((1, 0.5))) == expected
+    # other dimensions: sub-boxes in C order, a shared face goes to the lower one whatever the labels
+    a3, b3 = Region(Box((0, 1), (0, 1), (0, 1)), {"a"}), Region(Box((1, 2), (0, 1), (0, 1)), {"b"})
+    r3 = Region(Box((2, 4), (0, 1), (0, 1)), {"r"})
+    for regions, point, expected in (([b3, a3], (1, 0.5, 0.5), {"a"}), ([r3], (2, 0.5, 0.5), frozenset())):
+        d4 = decompose(Box((0, 4), (0, 1), (0, 1)), regions, cell_size=4)
+        assert d4.labels(d4.cell_at(point)) == expected
     assert d2.find_cell((3, 0)) is None and d2.cells_at([(3, 0)])[0] == -1
 
 

@@ -87,6 +87,13 @@ def test_named_agents_and_name_edges():
     assert s.edges == ((0, 1), (1, 2))
     assert s.neighbors("b") == (0, 2)
     assert "names=" in repr(s)
+    # numeric names: an end equal to a name of another kind is refused (2 would otherwise be the index of 1.0)
+    floats = CoupledSystem(3, [(2.0, 1.0), (1.0, 0.5)], v_max=1, names=[0.5, 2.0, 1.0])
+    assert floats.edges == ((1, 2), (2, 0))
+    with pytest.raises(GraphError, match=r"2 equals the agent name 2\.0 but is of another kind \(int, not float\)"):
+        CoupledSystem(3, [(2, 1), (1, 0)], v_max=1, names=[0.5, 2.0, 1.0])
+    assert CoupledSystem(3, [(np.int64(0), 1), (1, np.int64(2))], v_max=1).edges == ((0, 1), (1, 2))
+    assert CoupledSystem(2, [(np.str_("a"), "b")], v_max=1, names=["a", "b"]).edges == ((0, 1),)
 
 
 @pytest.mark.parametrize(
@@ -100,8 +107,8 @@ def test_named_agents_and_name_edges():
         ((3, [(0, 1), (1, 2)], -1), "v_max"),
         ((1, [], 1), ">= 2"),
         ((3, [(0, 1, 2)], 1), "pair"),
-        ((3, [(0, 1), (1, 2.0)], 1), r"2\.0 is not an agent"),
-        ((3, [(0, 1), (True, 2)], 1), "True is not an agent"),
+        ((3, [(0, 1), (1, 2.0)], 1), r"2\.0 equals the agent name 2 but is of another kind \(float, not int\)"),
+        ((3, [(0, 1), (True, 2)], 1), "True equals the agent name 1 but is of another kind"),
     ],
 )
 def test_errors(args, match):

@@ -188,12 +188,43 @@ def test_finite_horizon_ties_go_to_fewer_transitions():
 def test_a_finite_run_shorter_than_a_weak_formula_warns():
     """G[0,5] !red holds on the one-position word of s0 (G is weak at the end), but no longer run meets it."""
     T = WTS(["s0", "s1"], ["s0"], [("s0", "s1", 1), ("s1", "s1", 1)], {"s1": {"red"}})
-    with pytest.warns(UserWarning, match=r"ends at time 0, before the formula's time horizon \(5\).*G\[0,5\] !red"):
+    with pytest.warns(UserWarning, match=r"ends at time 0 and meets G\[0,5\] !red only because G, R and WX hold"):
         run = find_accepting_run(T, parse_mitl("G[0,5] !red"), horizon=10)
     assert run.states == ("s0",) and find_accepting_run(T, parse_mitl("G[0,5] !red")) is None
-    with warnings.catch_warnings():  # F and U are strong: a short word that meets F[0,3] red keeps meeting it
+    with warnings.catch_warnings(record=True) as caught:  # horizon 0: the warning before the search only
+        warnings.simplefilter("always")
+        find_accepting_run(T, parse_mitl("G[0,5] !red"), horizon=0)
+    assert [str(w.message)[:10] for w in caught] == ["horizon of"]
+
+
+class _Blink:
+    """An implicit system: 0 -> 1 -> 0 ..., ``on`` in 1."""
+
+    def initial_states(self):
+        return [0]
+
+    def successors(self, state):
+        return [(1 - state, Fraction(1), None)]
+
+    def label(self, state):
+        return frozenset({"on"}) if state else frozenset()
+
+
+def test_short_run_warning_for_an_implicit_system_and_an_unbounded_formula():
+    with pytest.warns(UserWarning, match="meets G !on only because"):
+        result = search_accepting_run(_Blink(), parse_mitl("G !on"), durations=[Fraction(1)], horizon=4)
+    assert result.run.states == (0,)
+
+
+@pytest.mark.parametrize("text", ["F[0,3] red", "G[0,0] !red & F[0,3] red", "F[0,3] red & G[0,5] true",
+                                  "F[0,3] red & !F[0,5] false", "F[0,3] red & (false R[0,5] true)",
+                                  "F[0,3] red | G[0,5] red"])  # fmt: skip
+def test_no_short_run_warning_when_every_extension_satisfies_the_formula(text):
+    """F and U are strong, a G whose window the run covers is decided, and trivial weak parts do not count."""
+    T = WTS(["s0", "s1"], ["s0"], [("s0", "s1", 1), ("s1", "s1", 1)], {"s1": {"red"}})
+    with warnings.catch_warnings():
         warnings.simplefilter("error")
-        assert find_accepting_run(T, parse_mitl("F[0,3] red"), horizon=10).states == ("s0", "s1")
+        assert find_accepting_run(T, parse_mitl(text), horizon=10).states == ("s0", "s1")
 
 
 def test_warnings_point_at_the_callers_line():
@@ -327,3 +358,17 @@ def test_the_lasso_enumeration_stops_at_the_search_timeout():
     assert found == (["s", "t"], [(1, None), (1, None)], 0)
     assert cheapest_lasso(view, view.label, 1, phi, 10, budget=Budget(None, -1)) == "budget"
     assert cheapest_lasso(view, view.label, 1, phi, 10, max_positions=1) == "budget"
+
+
+def test_packages_offer_their_main_names():
+    import mitlplan.logic as logic
+    import mitlplan.wts as wts_package
+    from mitlplan.wts.wts import WTS as direct
+
+    assert wts_package.WTS is direct and wts_package.find_accepting_run is find_accepting_run
+    assert logic.parse_mitl("F a") == parse_mitl("F a") and logic.Eventually is ast.Eventually
+    for package in (logic, wts_package):
+        assert all(getattr(package, name) is not None for name in package.__all__)
+        assert set(package.__all__) <= set(dir(package))
+        with pytest.raises(AttributeError, match="has no attribute 'nothing'"):
+            package.nothing  # noqa: B018

@@ -1,5 +1,6 @@
 """mitlplan: planning and control of coupled multi-agent systems under MITL specifications."""
 
+from ._lazy import lazy_attributes
 from .errors import (
     AutomatonError,
     MitlplanError,
@@ -27,20 +28,13 @@ __all__ = [
 __version__ = "0.1.0"
 
 
-def __getattr__(name: str):
-    """Lazy access to the heavier layers (dynamics, abstraction, control, team, automata) from the top level."""
-    lazy = {
-        "CoupledSystem": "dynamics", "abstraction_bounds": "dynamics", "check_parameters": "dynamics",
-        "Region": "abstraction", "Box": "abstraction", "decompose": "abstraction", "Decomposition": "abstraction",
-        "AgentAbstraction": "abstraction", "post": "abstraction", "reachable_sets": "abstraction",
-        "simulate": "control", "transition_law": "control",
-        "Problem": "team", "AgentTask": "team", "TeamPlan": "team", "synthesize": "team",
-        "TBA": "automata.tba", "tba_from_mitl": "automata.from_mitl", "find_accepting_run_tba": "automata.product",
-        "load_scenario": "io.scenario",
-    }  # fmt: skip
-    if name in lazy:
-        import importlib
-
-        module = importlib.import_module(f".{lazy[name]}", __name__)
-        return getattr(module, name)
-    raise AttributeError(f"module 'mitlplan' has no attribute {name!r}")
+_LAZY = {  # the heavier layers (dynamics, abstraction, control, team, automata), loaded on first use
+    "CoupledSystem": "dynamics", "abstraction_bounds": "dynamics", "check_parameters": "dynamics",
+    "Region": "abstraction", "Box": "abstraction", "decompose": "abstraction", "Decomposition": "abstraction",
+    "AgentAbstraction": "abstraction", "post": "abstraction", "reachable_sets": "abstraction",
+    "simulate": "control", "transition_law": "control",
+    "Problem": "team", "AgentTask": "team", "TeamPlan": "team", "synthesize": "team",
+    "TBA": "automata.tba", "tba_from_mitl": "automata.from_mitl", "find_accepting_run_tba": "automata.product",
+    "load_scenario": "io.scenario",
+}  # fmt: skip
+__getattr__, __dir__ = lazy_attributes(__name__, _LAZY, globals())

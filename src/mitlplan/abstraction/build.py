@@ -274,7 +274,8 @@ def decompose(workspace: object, regions: Iterable[Region] = (), *, dmax: object
         if not isinstance(r, Region):
             raise GeometryError(f"regions[{k}] must be a Region, got {type(r).__name__}", regions=(k,))
         if r.dim != dim:
-            raise GeometryError(f"region {r.name or k!r} is {r.dim}-dimensional, the workspace {dim}-dimensional")
+            raise GeometryError(f"region {r.name or k!r} is {r.dim}-dimensional, the workspace {dim}-dimensional",
+                                regions=(k,))  # fmt: skip
     n, h = _grid(lo, hi, d, cell_size)
     total = int(np.prod(n))
     if total > max_cells:

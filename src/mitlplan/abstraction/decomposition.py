@@ -9,12 +9,14 @@ Layout. The workspace's bounding box is split into ``n_1 x ... x n_d`` equal gri
 region (or inside none) is one cell; a box met by a region boundary (or by the boundary of a polygonal workspace) is
 cut into *pieces*: the parts inside each label set's regions (the regions with the same services together), the
 label sets in the order they first occur among the regions, then the remainder; each connected polygon is a cell.
+(Other dimensions: a cut box is split along the region faces crossing it into sub-boxes in C order, each a cell.)
 Cell ids run over the grid boxes in C order (last axis fastest) and, within a box, over its pieces in that order.
 
 Boundary rule (every point of the workspace is in exactly one cell): a point belongs to the grid box given by the
-half-open rule above, and within that box to the first piece whose closure contains it (regions before the
-background). Pieces are convex when the regions are convex; the guarantees of the abstraction only need the cell's
-reference point ``centre`` to lie inside the cell and its diameter to be ``<= d_max``, both of which always hold.
+half-open rule above, and within that box to the first piece whose closure contains it (in 2-D regions before the
+background; in other dimensions the first sub-box in C order, the lower one along each axis). Pieces are convex
+when the regions are convex; the guarantees of the abstraction only need the cell's reference point ``centre``
+to lie inside the cell and its diameter to be ``<= d_max``, both of which always hold.
 
 Workspaces: a box in ``R^n`` or a polygon in ``R^2``; regions: polygons in ``R^2``, boxes in any dimension.
 Lookups use grid arithmetic, so building is ``O(boxes)`` numpy work plus shapely work on the boundary boxes only.

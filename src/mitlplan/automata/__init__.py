@@ -5,6 +5,8 @@ The main names are also available here (``from mitlplan.automata import TBA, tba
 use: the submodules import the search of :mod:`mitlplan.wts`, which itself uses ``alternating``.
 """
 
+from .._lazy import lazy_attributes
+
 _LAZY = {
     "FormulaAutomaton": "alternating",
     "Clock": "clocks", "ClockConstraint": "clocks", "ClockAtom": "clocks", "Conjunction": "clocks",
@@ -20,16 +22,4 @@ _LAZY = {
     "wts_tba_to_uppaal": "export", "render_tba": "export",
 }  # fmt: skip
 __all__ = sorted(_LAZY)
-
-
-def __getattr__(name: str):
-    """``mitlplan.automata.<name>`` for the names of ``_LAZY``, imported from their submodule on first use."""
-    if name in _LAZY:
-        import importlib
-
-        return getattr(importlib.import_module(f".{_LAZY[name]}", __name__), name)
-    raise AttributeError(f"module 'mitlplan.automata' has no attribute {name!r}")
-
-
-def __dir__() -> list[str]:
-    return sorted(set(globals()) | set(_LAZY))
+__getattr__, __dir__ = lazy_attributes(__name__, _LAZY, globals())

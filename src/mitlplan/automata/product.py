@@ -42,6 +42,7 @@ from ..errors import WTSError, warn_user
 from ..exact import common_denominator, format_fraction
 from ..logic.words import TimedWord
 from ..wts.budget import check_budget
+from ..wts.readings import horizon_too_short, warn_short_horizon, warn_short_run
 from ..wts.search import (
     DEFAULT_MAX_STATES,
     Budget,
@@ -49,8 +50,6 @@ from ..wts.search import (
     SearchResult,
     TransitionSystem,
     WTSView,
-    _warn_short_horizon,
-    _warn_short_run,
     build_run,
     finite_search,
     lasso_search,
@@ -399,7 +398,7 @@ def _setup(system, tba: TBA, horizon, durations) -> tuple[TransitionSystem, list
         if missing:
             warn_user(f"atoms {missing} of the automaton label no state of the WTS (they are always false)")
         if horizon is not None and tba.formula is not None:
-            _warn_short_horizon(system, tba.formula, horizon)
+            warn_short_horizon(system, tba.formula, horizon)
         system = WTSView(system)
     elif durations is None:
         raise ValueError("an implicit transition system needs durations=... (every duration it can use)")
@@ -510,6 +509,7 @@ def search_accepting_run_tba(
     >>> result.status, result.run.states, result.stats["tba_locations"], str(result.run.cost)
     ('found', ('s0', 's1'), ('q0', 'q1', 'q3'), '2')
     """
+    original = system
     system, durations = _setup(system, tba, horizon, durations)
     check_budget(max_states, timeout)
     budget = Budget(max_states, timeout)
@@ -532,8 +532,9 @@ def search_accepting_run_tba(
         if path is None:
             return SearchResult("infeasible", None, budget.stats(scale=scale))
         run = build_run(product.label, product.scale, path, None, None, tba.formula)
-        if tba.formula is not None:
-            _warn_short_run(tba.formula, run.times[-1])
+        if tba.formula is not None and not (isinstance(original, WTS) and horizon_too_short(original, tba.formula,
+                                                                                              horizon)):  # fmt: skip
+            warn_short_run(tba.formula, run.word)
     stats = budget.stats(scale=scale, **extra)
     run = Run(**{**run.__dict__, "stats": stats})
     stats = {**stats, "tba_locations": tuple(n[1] for n, _, _ in path),

@@ -8,6 +8,7 @@ The column of ``D`` for edge ``(i, j)`` (as given, ``i`` first) has ``+1`` in ro
 
 from __future__ import annotations
 
+import numbers
 from collections.abc import Hashable, Iterable, Sequence
 from dataclasses import dataclass
 
@@ -156,6 +157,12 @@ def read_edges(edges: object, names: tuple[Hashable, ...]) -> tuple[tuple[int, i
         for end in edge:
             if end in index and _same_kind(names[index[end]], end):
                 pair.append(index[end])
+            elif end in index:  # equal to a name of another kind (2.0 for 2, 1 for True): refuse, never guess
+                raise GraphError(
+                    f"edges[{k}] = {tuple(edge)!r}: {end!r} equals the agent name {names[index[end]]!r} but is of "
+                    f"another kind ({type(end).__name__}, not {type(names[index[end]]).__name__}); write the name "
+                    "exactly"
+                )
             elif names_are_indices or isinstance(end, bool):
                 raise GraphError(
                     f"edges[{k}] = {tuple(edge)!r}: {end!r} is not an agent; expected an index in 0..{n - 1}"
@@ -180,13 +187,26 @@ def read_edges(edges: object, names: tuple[Hashable, ...]) -> tuple[tuple[int, i
     return tuple(result)
 
 
+_NUMERIC_KINDS = ("boolean", "integer", "real")
+
+
+def _kind(value: object) -> object:
+    """"boolean", "integer" (numpy's too), "real" (floats, Fractions, numpy floats), or else the value's type."""
+    if isinstance(value, bool | np.bool_):
+        return "boolean"
+    if isinstance(value, numbers.Integral):
+        return "integer"
+    if isinstance(value, numbers.Real):
+        return "real"
+    return type(value)
+
+
 def _same_kind(name: object, end: object) -> bool:
-    """Whether an edge end equal to an agent's name also has its kind (``2.0`` or ``True`` is not the index 2 or 1)."""
-    if isinstance(end, bool) or isinstance(name, bool):
-        return isinstance(end, bool) and isinstance(name, bool)
-    if isinstance(name, int | np.integer):
-        return isinstance(end, int | np.integer)
-    return isinstance(end, type(name)) or isinstance(name, type(end))
+    """Whether an edge end equal to an agent's name also has its kind (``2.0`` is not the index 2, nor ``True`` 1)."""
+    a, b = _kind(name), _kind(end)
+    if a in _NUMERIC_KINDS or b in _NUMERIC_KINDS:
+        return a == b
+    return issubclass(a, b) or issubclass(b, a)  # e.g. str and numpy.str_
 
 
 def incidence_matrix(n: int, edges: Sequence[tuple[int, int]]) -> np.ndarray:

@@ -41,6 +41,7 @@ from .cheapest import SHORT_PATHS, SHORT_POSITIONS, cheapest_lasso, enumerable, 
 from .deadlines import missed_deadline, recurrent_goals
 from .dense import build_dense_product, dense_lasso_search
 from .graph import dijkstra, finite_search, lasso_search  # noqa: F401 - dijkstra re-exported
+from .readings import warn_short_horizon, warn_short_run
 from .wts import WTS
 
 log = logging.getLogger(__name__)
@@ -622,14 +623,13 @@ def search_accepting_run(
         raise ValueError(f"horizon must be a non-negative int or None, got {horizon!r}")
     if method not in METHODS:
         raise ValueError(f"method must be one of {', '.join(map(repr, METHODS))}, got {method!r}")
-    wts = None
+    wts, warned = None, False
     if isinstance(system, WTS):
         wts = system
         system = WTSView(wts)
         durations = wts.durations()
         _warn_unused_atoms(wts, phi)
-        if horizon is not None:
-            _warn_short_horizon(wts, phi, horizon)
+        warned = horizon is not None and warn_short_horizon(wts, phi, horizon)
     elif durations is None:
         raise ValueError("an implicit transition system needs durations=... (every duration it can use)")
     if method == "dense" and (wts is None or horizon is not None):
@@ -665,7 +665,8 @@ def search_accepting_run(
         if path is None:
             return SearchResult("infeasible", None, budget.stats(scale=scale, method="on-the-fly"))
         run = build_run(product.label, scale, path, None, None, phi)
-        _warn_short_run(phi, run.times[-1])
+        if not warned:
+            warn_short_run(phi, run.word)
     stats = budget.stats(scale=scale, method="on-the-fly" if horizon is not None else used, **extra)
     run = Run(**{**run.__dict__, "stats": stats})
     log.info("found a run of cost %s after %d product states", format_fraction(run.cost), stats["product_states"])
@@ -781,34 +782,3 @@ def _warn_unused_atoms(wts: WTS, phi: ast.Formula) -> None:
     missing = sorted(ast.atoms(phi) - wts.atoms())
     if missing:
         warn_user(f"atoms {missing} of the formula label no state of the WTS (they are always false)")
-
-
-def _warn_short_run(phi: ast.Formula, end: Fraction) -> None:
-    """Warn when a finite run ends before the formula's (finite) time horizon and the formula has a weak part.
-
-    A finite word that satisfies a formula built from atoms, ``&``, ``|``, ``X``, ``F`` and ``U`` (in negation
-    normal form) keeps satisfying it when extended; with ``G``, ``R`` or ``WX`` (weak on finite words) a longer run
-    may not, so the verdict on the short word is not the infinite reading.
-    """
-    h = ast.horizon(phi)
-    if h is None or end >= h:
-        return
-    weak = next((node for node in ast.nnf(phi).walk() if isinstance(node, ast.Always | ast.Release | ast.WeakNext)),
-                None)  # fmt: skip
-    if weak is not None:
-        warn_user(
-            f"the run found ends at time {format_fraction(end)}, before the formula's time horizon "
-            f"({format_fraction(h)}): its finite word meets {weak} only weakly (G, R and WX hold at the end of a "
-            "finite word), so a longer run may violate the formula"
-        )
-
-
-def _warn_short_horizon(wts: WTS, phi: ast.Formula, horizon: int) -> None:
-    h = ast.horizon(phi)
-    longest = max(wts.durations(), default=Fraction(0))
-    if h is None or longest * horizon < h:
-        text = "unbounded" if h is None else format_fraction(h)
-        warn_user(
-            f"horizon of {horizon} transitions (at most {format_fraction(longest * horizon)} time units) may not "
-            f"cover the formula's time horizon ({text}); finite and infinite readings can differ"
-        )

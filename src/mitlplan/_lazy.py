@@ -1,0 +1,31 @@
+"""Package attributes loaded on first use (PEP 562), so that a package can offer its submodules' main names
+without importing them all, and without import cycles between layers (``wts.search`` uses ``automata``)."""
+
+from __future__ import annotations
+
+import importlib
+from collections.abc import Callable, Mapping
+
+Getter = Callable[[str], object]
+Lister = Callable[[], list[str]]
+
+
+def lazy_attributes(package: str, table: Mapping[str, str], namespace: Mapping[str, object]) -> tuple[Getter, Lister]:
+    """``(__getattr__, __dir__)`` for ``package``: ``name`` comes from submodule ``table[name]`` (relative).
+
+    Examples
+    --------
+    >>> getattr_, dir_ = lazy_attributes("mitlplan", {"parse_mitl": "logic.parser"}, {})
+    >>> getattr_("parse_mitl").__name__, "parse_mitl" in dir_()
+    ('parse_mitl', True)
+    """
+
+    def __getattr__(name: str) -> object:
+        if name in table:
+            return getattr(importlib.import_module(f".{table[name]}", package), name)
+        raise AttributeError(f"module {package!r} has no attribute {name!r}")
+
+    def __dir__() -> list[str]:
+        return sorted(set(namespace) | set(table))
+
+    return __getattr__, __dir__
