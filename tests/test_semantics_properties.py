@@ -6,6 +6,7 @@ Example counts come from the hypothesis profile loaded in ``conftest.py``.
 
 from __future__ import annotations
 
+import itertools
 import json
 from fractions import Fraction
 
@@ -18,7 +19,17 @@ from mitlplan import MITLSyntaxError, TimedWord, WordError, holds, horizon, nnf,
 from mitlplan.exact import to_fraction
 from mitlplan.logic import ast
 from oracle import Oracle, oracle_all
-from strategies import ALL_NODE_TYPES, finite_words, formulas, intervals, lassos, total_wts_systems, words
+from strategies import (
+    ALL_NODE_TYPES,
+    finite_words,
+    formulas,
+    intervals,
+    label_sets,
+    lassos,
+    positive_rationals,
+    total_wts_systems,
+    words,
+)
 
 PROFILE = settings()  # the profile from conftest.py (``dev`` locally, ``ci`` under CI)
 MORE = settings(PROFILE, max_examples=3 * PROFILE.max_examples)  # the oracle comparisons get three times as many
@@ -335,3 +346,27 @@ def test_semantics_doc_examples_are_true():
     result = doctest.testfile(str(doc), module_relative=False, optionflags=doctest.NORMALIZE_WHITESPACE)
     assert result.attempted >= 40
     assert result.failed == 0
+
+
+@settings(max_examples=400, deadline=None)
+@given(formulas(max_leaves=6), st.data())
+def test_strong_reading_holds_on_every_extension(phi, data):
+    """mitlplan.wts.readings.strong: if a finite word satisfies the strong reading, every longer word satisfies phi
+    (the short-run warning rests on this); and the strong reading implies the formula on the word itself."""
+    from mitlplan.logic.simplify import simplify
+    from mitlplan.wts.readings import strong
+
+    word = data.draw(finite_words(max_size=5))
+    reading = strong(simplify(ast.nnf(simplify(phi))))
+    if not holds(reading, word):
+        return
+    letters = word.letters(len(word))
+    assert holds(phi, word)
+    last = letters[-1][1]
+    extra = data.draw(st.lists(st.tuples(label_sets(), positive_rationals(max_value=2)), min_size=1, max_size=4))
+    times = list(itertools.accumulate((gap for _, gap in extra), initial=last))[1:]
+    longer = TimedWord.finite(letters + [(labels, t) for (labels, _), t in zip(extra, times, strict=True)])
+    assert holds(phi, longer)
+    period = data.draw(positive_rationals(max_value=2)) + (times[-1] - times[0])
+    loop = [(labels, t) for (labels, _), t in zip(extra, times, strict=True)]
+    assert holds(phi, TimedWord.lasso(prefix=letters, loop=loop, period=period))
