@@ -97,6 +97,22 @@ def test_infeasible_names_agent_and_earliest_time():
         assert plan.to_json()["status"] == "infeasible"
 
 
+def test_an_agent_without_a_next_cell_makes_the_problem_infeasible_not_a_crash():
+    """r2's ball from cell 2 lies outside the strip (dt 2.5 overshoots), so no joint run has 2 steps."""
+    data = {"name": "overshoot", "workspace": [[0, 6], [0, 1]],
+            "regions": [{"box": [[5, 6], [0, 1]], "services": ["a"]}],
+            "agents": [{"name": "r1", "start": [0.5, 0.5], "services": ["a"], "formula": "F[0,5] a"},
+                       {"name": "r2", "start": [2.5, 0.5], "services": ["a"], "formula": "G[0,5] !a"}],
+            "edges": [["r1", "r2"]], "v_max": 1, "abstraction": {"lam": 0.3, "cell_size": 1, "dt": 2.5},
+            "horizon": 2}  # fmt: skip
+    problem = parse_scenario(data).problem()
+    for strategy in ("auto", "paper", "prioritized", "best_response", "centralized"):
+        plan = synthesize(problem, strategy=strategy, timeout=30)
+        assert plan.status == "infeasible", strategy
+        assert "agent r2: has no possible cell at step 1 (t = 2.5): its Post is empty" in plan.message
+        assert "agent r1: has no possible cell at step 2 (t = 5): its neighbour r2 has none at step 1" in plan.message
+
+
 def test_infeasible_agent_whose_goal_no_neighbour_can_bring_within_reach():
     """A box bound on the neighbour's possible centres let a0's Post reach the goal row; united exactly over the
     neighbour's cells it never does (from row 7 the ball tops out at 7.95 < 8), so a0 is named (found by an audit)."""

@@ -448,7 +448,12 @@ class Problem:
                 return dec.cells_in_disks(centres[0], radius)
             return frozenset().union(*(dec.cells_in_ball(c, radius) for c in centres[0]))
 
+        def nowhere(specs: tuple) -> bool:  # a neighbour with no possible cell: no configuration, an empty union
+            return any(isinstance(s, frozenset) and not s for s in specs)
+
         def post(i: int, cell: int, specs: tuple) -> frozenset:
+            if nowhere(specs):
+                return frozenset()
             if any(isinstance(s, frozenset) for s in specs):
                 if all(len(s) == 1 for s in specs if isinstance(s, frozenset)):
                     specs = tuple(next(iter(s)) if isinstance(s, frozenset) else s for s in specs)
@@ -468,6 +473,8 @@ class Problem:
             return disks(list(cells), specs)
 
         def post_union(i: int, cells: frozenset, specs: tuple) -> frozenset:
+            if nowhere(specs):
+                return frozenset()
             found = balls(cells, specs)
             if found is None:
                 return frozenset().union(*(post(i, c, specs) for c in cells))
@@ -475,6 +482,8 @@ class Problem:
             return dec.cells_in_disks(centres.reshape(-1, 2), radius)
 
         def post_each(i: int, cells, specs: tuple) -> list:
+            if nowhere(specs):
+                return [frozenset() for _ in cells]
             found = balls(cells, specs)
             if found is None:
                 return [post(i, c, specs) for c in cells]
@@ -802,6 +811,16 @@ def _explain_infeasible(problem: Problem) -> str:
         steps = _ever_reachable(model)
     scale = tick_scale([a.formula for a in problem.agents], [model.dt])
     lines, alone_ok = [], 0
+    if finite:
+        stuck = {i: next((k for k, cells in enumerate(steps[i]) if not cells), None) for i in range(len(steps))}
+        for i, k in sorted(((i, k) for i, k in stuck.items() if k is not None), key=lambda item: item[1]):
+            name, at = problem.agents[i].name, f"step {k} (t = {format_fraction(k * problem.dt)})"
+            blocked = [problem.agents[j].name for j in model.neighbors[i] if not steps[j][k - 1]]
+            why = (f"its neighbour {blocked[0]} has none at step {k - 1}" if blocked else
+                   f"its Post is empty from every cell it can occupy at step {k - 1} (the ball leaves the "
+                   "workspace, e.g. when N_i dt > 1 overshoots)")  # fmt: skip
+            lines.append(f"agent {name}: has no possible cell at {at}: {why}; so no joint run has "
+                         f"{problem.horizon} steps")  # fmt: skip
     for i, a in enumerate(problem.agents):
         try:
             if finite:
