@@ -353,7 +353,9 @@ def test_both_centralized_searches_are_complete_and_optimal(case):
 @settings(max_examples=60, deadline=None)
 @given(line_problems())
 def test_cost_to_go_tables_equal_the_recursion(case):
-    """The estimate's backward induction in numpy gives the recursion's value on every reachable node."""
+    """The estimate's backward induction in numpy gives the recursion's value on every reachable node, also when
+    its Post queries and gathers go in the smallest slices (one cell, one value: the time limit's checkpoints)."""
+    import mitlplan.team.centralized as central
     from mitlplan.automata.alternating import FormulaAutomaton
     from mitlplan.team.centralized import _cost_to_go
     from mitlplan.team.synthesis import reachable_cells
@@ -365,12 +367,18 @@ def test_cost_to_go_tables_equal_the_recursion(case):
         aut = FormulaAutomaton(phi, scale=1)
         fast, slow = (_cost_to_go(model, i, aut, horizon=horizon, reach=reach, budget=Budget(None, None), tables=t)
                       for t in (True, False))  # fmt: skip
+        chunks = central._POST_CHUNK, central._GATHER_VALUES
+        try:
+            central._POST_CHUNK = central._GATHER_VALUES = 1
+            sliced = _cost_to_go(model, i, aut, horizon=horizon, reach=reach, budget=Budget(None, None))
+        finally:
+            central._POST_CHUNK, central._GATHER_VALUES = chunks
         frontier = {((model.initial[i], 0), q) for q in aut.initial(model.label(i, model.initial[i]))}
         seen = set()
         while frontier:
             node = frontier.pop()
             seen.add(node)
-            assert fast(node) == slow(node), node
+            assert fast(node) == slow(node) == sliced(node), node
             (cell, k), q = node
             if k < horizon:
                 specs = tuple(reach[j][k] for j in model.neighbors[i])

@@ -134,11 +134,22 @@ def _cost_to_go(model, i, automaton, *, horizon, reach, budget, tables: bool = T
     return h
 
 
-def _target_indices(model, i, cells, specs, index) -> tuple[np.ndarray, np.ndarray] | None:
+_POST_CHUNK = 256  # cells per batched Post query between two looks at the clock
+_GATHER_VALUES = 1 << 22  # most values gathered at once by the cost-to-go tables (then the clock is looked at)
+
+
+def _target_indices(model, i, cells, specs, index, budget=None) -> tuple[np.ndarray, np.ndarray] | None:
     """The positions in ``index`` of the ``Post_i`` targets of every cell of ``cells``, concatenated, and the number
-    per cell: ``(flat, sizes)``; None if a target is missing from ``index``."""
-    posts = model.post_each(i, cells, specs) if model.post_each is not None else [model.post(i, c, specs)
-                                                                                  for c in cells]  # fmt: skip
+    per cell: ``(flat, sizes)``; None if a target is missing from ``index``. The queries go ``_POST_CHUNK`` cells at
+    a time, with ``budget``'s time limit checked between them (one query over a large reachable set can take
+    seconds)."""
+    posts: list = []
+    for start in range(0, len(cells), _POST_CHUNK):
+        if budget is not None:
+            budget.check_time()
+        part = cells[start : start + _POST_CHUNK]
+        posts.extend(model.post_each(i, part, specs) if model.post_each is not None else [model.post(i, c, specs)
+                                                                                          for c in part])  # fmt: skip
     sizes = np.fromiter((len(post) for post in posts), dtype=np.int64, count=len(posts))
     if index and all(isinstance(c, (int, np.integer)) for c in index) and 0 <= min(index) and max(index) < 4 * len(
             index) + 1024:  # small non-negative integer cells (decomposition ids): one array lookup for all
@@ -228,16 +239,27 @@ def _cost_to_go_tables(ctx: _AgentContext, budget):
                 block = np.concatenate([later[part], np.full((len(part), 1), inf)], axis=1)
                 best[part] = block[:, moves].min(axis=2)
         specs = tuple(ctx.spec(j, k) for j in model.neighbors[i])
-        targets = _target_indices(model, i, cells[k], specs, index[k + 1])
+        targets = _target_indices(model, i, cells[k], specs, index[k + 1], budget)
         if targets is None:
             return None
         flat, sizes = targets
         now = np.full((len(cells[k]), Q), inf)
-        nonempty = sizes > 0
-        if nonempty.any():
-            gathered = best[flat]
-            starts = (np.cumsum(sizes) - sizes)[nonempty]
-            now[nonempty] = np.minimum.reduceat(gathered, starts, axis=0)
+        ends = np.cumsum(sizes)
+        # h_k of each cell: the least of best over its targets, a slice of cells at a time (at most about 2**22
+        # gathered values each, the time limit checked between them: Post of a cell can have thousands of targets)
+        per = max(1, _GATHER_VALUES // max(1, Q))
+        lo = 0
+        while lo < len(sizes):
+            budget.check_time()
+            first = int(ends[lo] - sizes[lo])
+            hi = max(lo + 1, int(np.searchsorted(ends, first + per, side="right")))
+            part, start = sizes[lo:hi], first
+            nonempty = part > 0
+            if nonempty.any():
+                gathered = best[flat[start : int(ends[hi - 1])]]
+                offsets = (np.cumsum(part) - part)[nonempty]
+                now[lo:hi][nonempty] = np.minimum.reduceat(gathered, offsets, axis=0)
+            lo = hi
         values[k] = now + weight[None, :]
     return index, config_index, values
 
