@@ -741,4 +741,6 @@ def _distinct_sums(point_sets: list[np.ndarray], dim: int) -> np.ndarray | None:
         if len(sums) > _SUM_POINTS:
             return None
     return sums
+
+
 _BATCHED_BALLS = 200_000  # most balls in one batched over_post query of many cells (beyond: cell by cell)
