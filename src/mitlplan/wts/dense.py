@@ -172,6 +172,7 @@ def build_dense_product(wts: WTS, product, *, max_automaton_states: int = MAX_AU
         if isinstance(built, str):
             return built
         rows, cols, trans, visited = built
+    product.budget.check_time()  # between the large array steps below (each one compiled, not interruptible)
     ids = np.flatnonzero(visited)  # compact numbering of the reachable nodes
     compact = np.cumsum(visited) - 1
     row, col, tr = (np.concatenate(x) if x else np.empty(0, dtype=np.int64) for x in (rows, cols, trans))
@@ -185,6 +186,7 @@ def build_dense_product(wts: WTS, product, *, max_automaton_states: int = MAX_AU
         keep = np.ones(len(row), dtype=bool)
         keep[1:] = (row[1:] != row[:-1]) | (col[1:] != col[:-1])
         row, col, tr = row[keep], col[keep], tr[keep]
+    product.budget.check_time()
     # CSR by scipy's linear-time conversion, carrying each edge's transition index as its value (exact in float64;
     # no duplicates remain, so nothing is summed), then weights from the transition indices
     by_transition = coo_matrix((tr.astype(np.float64), (row, col)), shape=(n_nodes, n_nodes)).tocsr()

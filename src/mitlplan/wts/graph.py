@@ -169,13 +169,13 @@ def lasso_search(
         # Dijkstra), so that candidates on no cycle are skipped and loop searches stay inside one component.
         cycle = _cycle(node, successors, budget, bound, scc, limit=None if known is not None else _QUICK_LOOP)
         if cycle is _LIMIT:
-            _label_components(node, successors, scc)
+            _label_components(node, successors, scc, budget)
             if not scc[node][1]:
                 continue
             cycle = _cycle(node, successors, budget, bound, scc)
         if cycle is None:
             if bound is None and known is None:  # the whole region reachable from ``node`` was explored
-                _label_components(node, successors, scc)
+                _label_components(node, successors, scc, budget)
             continue
         length, steps = cycle
         if best is None or d + length < best[0]:
@@ -187,8 +187,9 @@ def lasso_search(
     return path, loop_start, steps[-1]
 
 
-def _label_components(root: tuple, succ, scc: dict) -> None:
-    """Tarjan's algorithm (iterative) on everything reachable from ``root``; labelled nodes are skipped."""
+def _label_components(root: tuple, succ, scc: dict, budget: Budget | None = None) -> None:
+    """Tarjan's algorithm (iterative) on everything reachable from ``root``; labelled nodes are skipped. The time
+    limit of ``budget`` is checked every 1,024 new nodes."""
     index: dict = {}
     low: dict = {}
     stack: list = []
@@ -206,6 +207,8 @@ def _label_components(root: tuple, succ, scc: dict) -> None:
                 continue
             if nxt not in index:
                 index[nxt] = low[nxt] = next(counter)
+                if budget is not None and not len(index) & 1023:
+                    budget.check_time()
                 stack.append(nxt)
                 on_stack.add(nxt)
                 work.append((nxt, iter(succ(nxt))))
