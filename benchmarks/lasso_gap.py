@@ -29,31 +29,29 @@ ATOMS = ["p", "q"]
 DURATIONS = [Fraction(1, 2), Fraction(1), Fraction(3, 2), Fraction(2)]
 
 
-STRETCH = 1  # interval endpoints are multiplied by this (--stretch): longer windows, costlier lassos
-
-
-def random_interval(rng: random.Random) -> ast.Interval:
-    lo = Fraction(rng.randint(0, 6), 2) * STRETCH
-    hi = lo + Fraction(rng.randint(1, 6), 2) * STRETCH
+def random_interval(rng: random.Random, stretch: int = 1) -> ast.Interval:
+    """A random interval; its endpoints are multiplied by ``stretch`` (--stretch: longer windows, costlier lassos)."""
+    lo = Fraction(rng.randint(0, 6), 2) * stretch
+    hi = lo + Fraction(rng.randint(1, 6), 2) * stretch
     kind = rng.choice(["closed", "open", "ropen", "punctual", "unbounded"])
     return {"closed": ast.Interval(lo, hi, True, True), "open": ast.Interval(lo, hi, False, False),
             "ropen": ast.Interval(lo, hi, True, False), "punctual": ast.Interval(lo, lo, True, True),
             "unbounded": ast.Interval(lo, None, True, False)}[kind]  # fmt: skip
 
 
-def random_formula(rng: random.Random, leaves: int) -> ast.Formula:
+def random_formula(rng: random.Random, leaves: int, stretch: int = 1) -> ast.Formula:
     if leaves <= 1:
         return rng.choice([ast.Atom(a) for a in ATOMS] + [ast.TRUE])
     kind = rng.choice(["not", "and", "or", "F", "G", "U", "R", "X"])
     if kind in ("not", "F", "G", "X"):
-        arg = random_formula(rng, leaves - 1)
+        arg = random_formula(rng, leaves - 1, stretch)
         return ast.Not(arg) if kind == "not" else {"F": ast.Eventually, "G": ast.Always, "X": ast.Next}[kind](
-            random_interval(rng), arg)  # fmt: skip
+            random_interval(rng, stretch), arg)  # fmt: skip
     split = rng.randint(1, leaves - 1)
-    left, right = random_formula(rng, split), random_formula(rng, leaves - split)
+    left, right = random_formula(rng, split, stretch), random_formula(rng, leaves - split, stretch)
     if kind in ("and", "or"):
         return (ast.And if kind == "and" else ast.Or)(left, right)
-    return (ast.Until if kind == "U" else ast.Release)(random_interval(rng), left, right)
+    return (ast.Until if kind == "U" else ast.Release)(random_interval(rng, stretch), left, right)
 
 
 def random_wts(rng: random.Random) -> WTS:
@@ -90,8 +88,6 @@ def main() -> None:
     parser.add_argument("--stretch", type=int, default=1, help="multiply the formulas' interval endpoints")
     parser.add_argument("--timeout", type=float, default=20.0, help="seconds per search (then it is skipped)")
     args = parser.parse_args()
-    global STRETCH
-    STRETCH = args.stretch
     if args.product_only:
         cheapest.MAX_STATES = 0
     enumerated = 0
@@ -99,7 +95,7 @@ def main() -> None:
     feasible = worse = exhausted = 0
     gaps = []
     for _ in range(args.cases):
-        T, phi = random_wts(rng), random_formula(rng, rng.randint(1, 5))
+        T, phi = random_wts(rng), random_formula(rng, rng.randint(1, 5), args.stretch)
         with warnings.catch_warnings():
             warnings.simplefilter("ignore")
             try:

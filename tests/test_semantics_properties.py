@@ -353,11 +353,10 @@ def test_semantics_doc_examples_are_true():
 def test_strong_reading_holds_on_every_extension(phi, data):
     """mitlplan.wts.readings.strong: if a finite word satisfies the strong reading, every longer word satisfies phi
     (the short-run warning rests on this); and the strong reading implies the formula on the word itself."""
-    from mitlplan.logic.simplify import simplify
     from mitlplan.wts.readings import strong
 
     word = data.draw(finite_words(max_size=5))
-    reading = strong(simplify(ast.nnf(simplify(phi))))
+    reading = strong(phi)
     if not holds(reading, word):
         return
     letters = word.letters(len(word))

@@ -42,7 +42,7 @@ from ..errors import WTSError, warn_user
 from ..exact import common_denominator, format_fraction
 from ..logic.words import TimedWord
 from ..wts.budget import check_budget
-from ..wts.readings import horizon_too_short, warn_short_horizon, warn_short_run
+from ..wts.readings import warn_short_horizon, warn_short_run
 from ..wts.search import (
     DEFAULT_MAX_STATES,
     Budget,
@@ -387,7 +387,8 @@ def _check_durations(durations: Iterable[Fraction], scale: int) -> None:
         _ticks(d, scale)
 
 
-def _setup(system, tba: TBA, horizon, durations) -> tuple[TransitionSystem, list[Fraction]]:
+def _setup(system, tba: TBA, horizon, durations) -> tuple[TransitionSystem, list[Fraction], bool]:
+    """The system as a transition system, its durations, and whether the short-horizon warning was given."""
     if not isinstance(tba, TBA):
         raise TypeError(f"expected a TBA, got {type(tba).__name__}")
     if horizon is not None and (isinstance(horizon, bool) or not isinstance(horizon, int) or horizon < 0):
@@ -397,12 +398,13 @@ def _setup(system, tba: TBA, horizon, durations) -> tuple[TransitionSystem, list
         missing = sorted(tba.atoms - system.atoms())
         if missing:
             warn_user(f"atoms {missing} of the automaton label no state of the WTS (they are always false)")
-        if horizon is not None and tba.formula is not None:
-            warn_short_horizon(system, tba.formula, horizon)
+        warned = horizon is not None and tba.formula is not None and warn_short_horizon(system, tba.formula, horizon)
         system = WTSView(system)
     elif durations is None:
         raise ValueError("an implicit transition system needs durations=... (every duration it can use)")
-    return system, list(durations)
+    else:
+        warned = False
+    return system, list(durations), warned
 
 
 def make_product(system, tba: TBA, *, durations=None, budget: Budget | None = None, caps: str = "clock"):
@@ -443,7 +445,7 @@ def make_product(system, tba: TBA, *, durations=None, budget: Budget | None = No
     >>> P.scale, P.min_ticks
     (10, 5)
     """
-    system, durations = _setup(system, tba, None, durations)
+    system, durations, _warned = _setup(system, tba, None, durations)
     constants = [a.constant for c in tba.constraints() for a in c.atoms()]
     scale = common_denominator(list(durations) + constants)
     _check_durations(durations, scale)
@@ -509,8 +511,7 @@ def search_accepting_run_tba(
     >>> result.status, result.run.states, result.stats["tba_locations"], str(result.run.cost)
     ('found', ('s0', 's1'), ('q0', 'q1', 'q3'), '2')
     """
-    original = system
-    system, durations = _setup(system, tba, horizon, durations)
+    system, durations, warned = _setup(system, tba, horizon, durations)
     check_budget(max_states, timeout)
     budget = Budget(max_states, timeout)
     constants = [a.constant for c in tba.constraints() for a in c.atoms()]
@@ -532,8 +533,7 @@ def search_accepting_run_tba(
         if path is None:
             return SearchResult("infeasible", None, budget.stats(scale=scale))
         run = build_run(product.label, product.scale, path, None, None, tba.formula)
-        if tba.formula is not None and not (isinstance(original, WTS) and horizon_too_short(original, tba.formula,
-                                                                                              horizon)):  # fmt: skip
+        if tba.formula is not None and not warned:
             warn_short_run(tba.formula, run.word)
     stats = budget.stats(scale=scale, **extra)
     run = Run(**{**run.__dict__, "stats": stats})

@@ -138,15 +138,14 @@ _POST_CHUNK = 256  # cells per batched Post query between two looks at the clock
 _GATHER_VALUES = 1 << 22  # most values gathered at once by the cost-to-go tables (then the clock is looked at)
 
 
-def _target_indices(model, i, cells, specs, index, budget=None) -> tuple[np.ndarray, np.ndarray] | None:
+def _target_indices(model, i, cells, specs, index, budget) -> tuple[np.ndarray, np.ndarray] | None:
     """The positions in ``index`` of the ``Post_i`` targets of every cell of ``cells``, concatenated, and the number
     per cell: ``(flat, sizes)``; None if a target is missing from ``index``. The queries go ``_POST_CHUNK`` cells at
     a time, with ``budget``'s time limit checked between them (one query over a large reachable set can take
     seconds)."""
     posts: list = []
     for start in range(0, len(cells), _POST_CHUNK):
-        if budget is not None:
-            budget.check_time()
+        budget.check_time()
         part = cells[start : start + _POST_CHUNK]
         posts.extend(model.post_each(i, part, specs) if model.post_each is not None else [model.post(i, c, specs)
                                                                                           for c in part])  # fmt: skip
@@ -253,10 +252,10 @@ def _cost_to_go_tables(ctx: _AgentContext, budget):
             budget.check_time()
             first = int(ends[lo] - sizes[lo])
             hi = max(lo + 1, int(np.searchsorted(ends, first + per, side="right")))
-            part, start = sizes[lo:hi], first
+            part = sizes[lo:hi]
             nonempty = part > 0
             if nonempty.any():
-                gathered = best[flat[start : int(ends[hi - 1])]]
+                gathered = best[flat[first : int(ends[hi - 1])]]
                 offsets = (np.cumsum(part) - part)[nonempty]
                 now[lo:hi][nonempty] = np.minimum.reduceat(gathered, offsets, axis=0)
             lo = hi

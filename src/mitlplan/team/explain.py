@@ -85,9 +85,10 @@ def explain_infeasible(problem: Problem) -> str:
         steps = _ever_reachable(model)
     scale = tick_scale([a.formula for a in problem.agents], [model.dt])
     lines, alone_ok = [], 0
-    if finite:
-        stuck = {i: next((k for k, cells in enumerate(steps[i]) if not cells), None) for i in range(len(steps))}
-        for i, k in sorted(((i, k) for i, k in stuck.items() if k is not None), key=lambda item: item[1]):
+    if finite:  # agents left without a possible cell at some step (their first such step, earliest first)
+        stuck = sorted((next(k for k, cells in enumerate(agent) if not cells), i) for i, agent in enumerate(steps)
+                       if not all(agent))  # fmt: skip
+        for k, i in stuck:
             name, at = problem.agents[i].name, f"step {k} (t = {format_fraction(k * problem.dt)})"
             blocked = [problem.agents[j].name for j in model.neighbors[i] if not steps[j][k - 1]]
             why = (f"its neighbour {blocked[0]} has none at step {k - 1}" if blocked else

@@ -36,23 +36,29 @@ def check_budget(max_states: object, timeout: object) -> None:
 MEMORY_FRACTION = 0.8  # a search stops (SearchBudgetExceeded) once the process's memory passes this share (Linux)
 
 
-def _physical_memory() -> int | None:
+def _sysconf(name: str) -> int | None:
     try:
-        return os.sysconf("SC_PAGE_SIZE") * os.sysconf("SC_PHYS_PAGES")
+        return os.sysconf(name)
     except (AttributeError, ValueError, OSError):  # not a POSIX system
         return None
 
 
+_PAGE = _sysconf("SC_PAGE_SIZE")
+
+
 def _memory_in_use() -> int | None:
     """The process's resident memory in bytes now (Linux: ``/proc/self/statm``); None where that is not known."""
+    if _PAGE is None:
+        return None
     try:
         with open("/proc/self/statm", encoding="ascii") as statm:
-            return int(statm.read().split()[1]) * os.sysconf("SC_PAGE_SIZE")
-    except (OSError, ValueError, IndexError, AttributeError):
+            return int(statm.read().split()[1]) * _PAGE
+    except (OSError, ValueError, IndexError):
         return None
 
 
-_PHYSICAL = _physical_memory()
+_PHYS_PAGES = _sysconf("SC_PHYS_PAGES")
+_PHYSICAL = None if _PAGE is None or _PHYS_PAGES is None else _PAGE * _PHYS_PAGES
 MEMORY_LIMIT = None if _PHYSICAL is None else int(MEMORY_FRACTION * _PHYSICAL)
 
 

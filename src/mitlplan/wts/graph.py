@@ -187,7 +187,7 @@ def lasso_search(
     return path, loop_start, steps[-1]
 
 
-def _label_components(root: tuple, succ, scc: dict, budget: Budget | None = None) -> None:
+def _label_components(root: tuple, succ, scc: dict, budget: Budget) -> None:
     """Tarjan's algorithm (iterative) on everything reachable from ``root``; labelled nodes are skipped. The time
     limit of ``budget`` is checked every 1,024 new nodes."""
     index: dict = {}
@@ -207,7 +207,7 @@ def _label_components(root: tuple, succ, scc: dict, budget: Budget | None = None
                 continue
             if nxt not in index:
                 index[nxt] = low[nxt] = next(counter)
-                if budget is not None and not len(index) & 1023:
+                if not len(index) & 1023:
                     budget.check_time()
                 stack.append(nxt)
                 on_stack.add(nxt)

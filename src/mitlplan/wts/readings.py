@@ -23,16 +23,17 @@ from .wts import WTS
 
 
 def strong(phi: ast.Formula) -> ast.Formula:
-    """A formula whose truth on a finite word implies ``phi`` on every extension of it (``phi`` in NNF).
+    """A formula whose truth on a finite word implies ``phi`` on every extension of it.
 
-    ``WX f`` becomes ``X f``; ``G_I f`` and ``f R_I g`` also ask for a position at or past ``sup I`` (so that the
-    whole window is in the word; ``false`` when ``I`` is unbounded). Atoms, ``F``, ``U`` and ``X`` are strong
-    already: their witnesses stay when positions are appended after the last one.
+    ``phi`` is first simplified and put in negation normal form (trivial weak parts such as ``G true`` vanish).
+    Then ``WX f`` becomes ``X f``, and ``G_I f`` and ``f R_I g`` also ask for a position at or past ``sup I`` (so
+    that the whole window is in the word; ``false`` when ``I`` is unbounded). Atoms, ``F``, ``U`` and ``X`` are
+    strong already: their witnesses stay when positions are appended after the last one.
 
     Parameters
     ----------
     phi : Formula
-        A formula in negation normal form (:func:`mitlplan.logic.ast.nnf`).
+        Any formula.
 
     Returns
     -------
@@ -42,44 +43,43 @@ def strong(phi: ast.Formula) -> ast.Formula:
     Examples
     --------
     >>> from mitlplan import parse_mitl
-    >>> str(strong(parse_mitl("F[0,5] a & G[0,2] b")))
+    >>> str(strong(parse_mitl("F[0,5] a & G[0,2] b & G[0,9] true")))
     'F[0,5] a & (G[0,2] b & F[2,inf) true)'
-    >>> str(strong(parse_mitl("G !red")))
-    'G !red & false'
+    >>> str(strong(parse_mitl("!F !red")))
+    'G red & false'
     """
+    return _strong(ast.nnf(simplify(phi)))
+
+
+def _strong(phi: ast.Formula) -> ast.Formula:
     if isinstance(phi, ast.And | ast.Or):
-        return type(phi)(strong(phi.left), strong(phi.right))
+        return type(phi)(_strong(phi.left), _strong(phi.right))
     if isinstance(phi, ast.WeakNext):
-        return ast.Next(phi.interval, strong(phi.arg))
+        return ast.Next(phi.interval, _strong(phi.arg))
     if isinstance(phi, ast.Next | ast.Eventually):
-        return type(phi)(phi.interval, strong(phi.arg))
+        return type(phi)(phi.interval, _strong(phi.arg))
     if isinstance(phi, ast.Until):
-        return ast.Until(phi.interval, strong(phi.left), strong(phi.right))
+        return ast.Until(phi.interval, _strong(phi.left), _strong(phi.right))
     if isinstance(phi, ast.Always | ast.Release):
-        inner = (ast.Always(phi.interval, strong(phi.arg)) if isinstance(phi, ast.Always) else
-                 ast.Release(phi.interval, strong(phi.left), strong(phi.right)))  # fmt: skip
+        inner = (ast.Always(phi.interval, _strong(phi.arg)) if isinstance(phi, ast.Always) else
+                 ast.Release(phi.interval, _strong(phi.left), _strong(phi.right)))  # fmt: skip
         hi = phi.interval.hi
         cover = ast.FALSE if hi is None else ast.Eventually(ast.Interval.unbounded(hi), ast.TRUE)
         return ast.And(inner, cover)
-    return phi  # atoms, negated atoms, constants
-
-
-def horizon_too_short(wts: WTS, phi: ast.Formula, horizon: int) -> bool:
-    """Whether ``horizon`` transitions of ``wts`` (at their longest) may not reach the formula's time horizon."""
-    h = ast.horizon(phi)
-    return h is None or max(wts.durations(), default=Fraction(0)) * horizon < h
+    return phi  # atoms, negated atoms, constants (negation normal form)
 
 
 def warn_short_horizon(wts: WTS, phi: ast.Formula, horizon: int) -> bool:
-    """Warn (and return True) when ``horizon`` transitions may not cover the formula's time horizon."""
-    if not horizon_too_short(wts, phi, horizon):
-        return False
+    """Warn (and return True) when ``horizon`` transitions of ``wts`` (at their longest) may not cover the
+    formula's time horizon."""
     h = ast.horizon(phi)
-    longest = max(wts.durations(), default=Fraction(0))
+    reach = max(wts.durations(), default=Fraction(0)) * horizon
+    if h is not None and reach >= h:
+        return False
     text = "unbounded" if h is None else format_fraction(h)
     warn_user(
-        f"horizon of {horizon} transitions (at most {format_fraction(longest * horizon)} time units) may not "
-        f"cover the formula's time horizon ({text}); finite and infinite readings can differ"
+        f"horizon of {horizon} transitions (at most {format_fraction(reach)} time units) may not cover the "
+        f"formula's time horizon ({text}); finite and infinite readings can differ"
     )
     return True
 
@@ -87,12 +87,10 @@ def warn_short_horizon(wts: WTS, phi: ast.Formula, horizon: int) -> bool:
 def warn_short_run(phi: ast.Formula, word: TimedWord) -> bool:
     """Warn (and return True) when the finite ``word`` of a run found satisfies ``phi`` only weakly.
 
-    That is, when it does not satisfy :func:`strong` of ``phi`` (simplified, in negation normal form): some ``G``,
-    ``R`` or ``WX`` that the verdict rests on has a window running past the word's end, so a longer run may violate
-    ``phi``.
+    That is, when it does not satisfy :func:`strong` of ``phi``: some ``G``, ``R`` or ``WX`` that the verdict rests
+    on has a window running past the word's end, so a longer run may violate ``phi``.
     """
-    reading = simplify(ast.nnf(simplify(phi)))
-    if holds(strong(reading), word):
+    if holds(strong(phi), word):
         return False
     end = format_fraction(word.time_at(len(word) - 1))
     warn_user(
