@@ -396,19 +396,43 @@ def test_batched_search_keys_are_exact(case):
     """Packed row keys are equal exactly when the rows are (whatever the widths and the number of words)."""
     import numpy as np
 
-    from mitlplan.team.batched import _cheapest_per_row, _Keys
+    from mitlplan.team.batched import _Keys
 
     widths, rows = case
     array = np.array(rows, dtype=np.int64).reshape(len(rows), len(widths))
-    keys = _Keys(widths)(array)
+    keys = [tuple(word) for word in _Keys(widths).words(array).tolist()]
     for a, ka in zip(rows, keys, strict=True):
         for b, kb in zip(rows, keys, strict=True):
             assert (ka == kb) == (a == b)
-    g = np.arange(len(rows))[::-1].copy()
-    kept = _cheapest_per_row(_Keys(widths).words(array), g)
-    assert sorted({tuple(rows[r]) for r in kept}) == sorted(set(rows)) and len(kept) == len(set(rows))
-    for r in kept:  # the cheapest copy of its row
-        assert g[r] == min(g[s] for s in range(len(rows)) if rows[s] == rows[r])
+    assert all(0 <= w < 1 << 62 for key in keys for w in key)  # never the hash table's free mark (-1)
+
+
+@settings(max_examples=200, deadline=None)
+@given(st.integers(1, 4), st.lists(st.lists(st.tuples(st.integers(0, 200), st.integers(0, 9)), max_size=60),
+                                   min_size=1, max_size=8))  # fmt: skip
+def test_closed_table_keeps_the_least_g_per_key(n_words, batches):
+    """The batched search's hash table of joint nodes agrees with a dictionary: per batch of rows (keys repeated
+    within it) it keeps one copy of least ``g`` of each key that improves on the least so far, through collisions
+    and growth (it starts with 4 slots)."""
+    import numpy as np
+
+    from mitlplan.team.batched import _Closed
+
+    table, oracle = _Closed(n_words, capacity=4), {}
+    for batch in batches:
+        words = np.array([[key * (w + 1) % 7 + (w == 0) * key for w in range(n_words)] for key, _g in batch],
+                         dtype=np.int64).reshape(len(batch), n_words)  # fmt: skip
+        g = np.array([g for _key, g in batch], dtype=np.int64)
+        keep = table.improve(words, g).tolist()
+        least = {}
+        for key, g_key in batch:
+            least[key] = min(g_key, least.get(key, g_key))
+        improved = {key for key in least if least[key] < oracle.get(key, float("inf"))}
+        assert sorted(batch[r][0] for r in keep) == sorted(improved) and keep == sorted(keep)
+        assert all(batch[r][1] == least[batch[r][0]] for r in keep)
+        for key in improved:
+            oracle[key] = least[key]
+    assert table.size == len(oracle)
 
 
 def test_cost_to_go_with_negative_and_sparse_integer_cells():

@@ -19,11 +19,11 @@ over-approximated model) -- with the nodes handled in batches held as integer ar
   consistent estimate, nodes of equal ``f`` can be expanded in any order, so the first node of the last layer
   taken from the open list ends an optimal joint run, and an open list that runs dry proves infeasibility.
 * **Duplicates.** Joint nodes are deduplicated per step by exact integer keys (the row's fields packed into
-  fixed-width words: :class:`_Keys`), keeping the least ``g``; intermediate nodes cannot repeat (each has one
-  parent).
+  fixed-width words: :class:`_Keys`) in a hash table probed for a whole batch at once (:class:`_Closed`),
+  keeping the least ``g``; intermediate nodes cannot repeat (each has one parent).
 
-Expanding a batch costs a few numpy calls plus one dictionary operation per joint node, instead of the
-node-by-node search's tuples, heap operations and estimate calls per node.
+Expanding a batch costs a few numpy calls, instead of the node-by-node search's tuples, heap operations and
+estimate calls per node.
 """
 
 from __future__ import annotations
@@ -66,9 +66,9 @@ class _Interned:
         return found
 
 
-def _sorted_groups(columns: np.ndarray, last: np.ndarray | None = None) -> tuple[np.ndarray, np.ndarray]:
-    """``(order, new)``: the rows of ``columns`` sorted (then by ``last``), and where each run of equal rows starts."""
-    keys = tuple(columns.T[::-1]) if last is None else (last, *columns.T[::-1])
+def _sorted_groups(columns: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+    """``(order, new)``: the rows of ``columns`` sorted, and where each run of equal rows starts."""
+    keys = tuple(columns.T[::-1])
     order = np.lexsort(keys) if len(keys) else np.arange(len(columns))
     new = np.ones(len(order), dtype=bool)
     if len(order) > 1:
@@ -115,21 +115,90 @@ class _Keys:
                 words[:, w] |= rows[:, col] << shift
         return words
 
-    @staticmethod
-    def hashable(words: np.ndarray) -> list:
-        """A hashable exact key per row of ``words``: an int for one word, else the bytes of the words."""
-        if words.shape[1] == 1:
-            return words[:, 0].tolist()
-        return np.ascontiguousarray(words).view(np.dtype((np.void, 8 * words.shape[1]))).ravel().tolist()
 
-    def __call__(self, rows: np.ndarray) -> list:
-        return self.hashable(self.words(rows))
+_EMPTY = -1  # first word of a free slot (packed words are never negative)
+_MULTIPLIERS = np.array([0x9E3779B97F4A7C15, 0xC2B2AE3D27D4EB4F, 0x165667B19E3779F9, 0xD6E8FEB86659FD93],
+                        dtype=np.uint64)  # fmt: skip
 
 
-def _cheapest_per_row(words: np.ndarray, g: np.ndarray) -> np.ndarray:
-    """Indices (sorted) of one row per distinct row of ``words``: a copy with the least ``g``."""
-    order, new = _sorted_groups(words, last=g)
-    return np.sort(order[new])
+class _Closed:
+    """The least ``g`` generated per joint node of one step: an open-addressing hash table on packed key words.
+
+    Lookups and inserts are vectorised over a whole batch of rows: each round probes one slot per row (linear
+    probing); a row stops at its key or at the free slot it claims for it, a row that loses a claim to another
+    looks at that slot again, and the rest move one slot on.
+    Kept at most half full, so the expected number of rounds is small. Replaces a dictionary lookup per joint
+    node, which costs about a microsecond in tables of millions of keys.
+    """
+
+    def __init__(self, n_words: int, capacity: int = 1 << 12) -> None:
+        self.n_words = n_words
+        self.size = 0
+        self._allocate(capacity)
+
+    def _allocate(self, capacity: int) -> None:
+        self.bits = capacity.bit_length() - 1
+        self.keys = np.full((capacity, self.n_words), _EMPTY, dtype=np.int64)
+        self.g = np.full(capacity, _BIG, dtype=np.int64)
+        self.owner = np.empty(capacity, dtype=np.int64)  # scratch: claims of one round (read after written)
+        self.least = np.empty(capacity, dtype=np.int64)  # scratch: least g per slot within one batch
+
+    def _hash(self, words: np.ndarray) -> np.ndarray:
+        mixed = np.zeros(len(words), dtype=np.uint64)
+        for w in range(words.shape[1]):
+            mixed ^= words[:, w].astype(np.uint64) * _MULTIPLIERS[w % len(_MULTIPLIERS)]
+            mixed ^= mixed >> np.uint64(29)
+        return ((mixed * _MULTIPLIERS[0]) >> np.uint64(64 - self.bits)).astype(np.int64)
+
+    def _slots(self, words: np.ndarray) -> np.ndarray:
+        """Each row's slot: where its key is stored, or the free slot it claims (copies of a key share one)."""
+        mask = (1 << self.bits) - 1
+        slots = self._hash(words)
+        pending = np.arange(len(words))
+        owner = self.owner
+        while len(pending):
+            probe = slots[pending]
+            stored = self.keys[probe]
+            same = (stored == words[pending]).all(axis=1)
+            free = stored[:, 0] == _EMPTY
+            if free.any():  # several rows may claim one free slot: one gets it, the others look at it again
+                claim, at = pending[free], probe[free]
+                owner[at] = claim
+                won = owner[at] == claim
+                self.keys[at[won]] = words[claim[won]]
+                self.size += int(won.sum())
+                same[np.flatnonzero(free)[won]] = True
+            on = ~same & ~free  # a different key in the slot: probe the next one
+            slots[pending[on]] = (probe[on] + 1) & mask
+            pending = pending[~same]
+        return slots
+
+    def improve(self, words: np.ndarray, g: np.ndarray) -> np.ndarray:
+        """The rows to keep (ascending indices): per distinct row of ``words``, one copy with the least ``g`` of
+        its copies, where that is less than the least recorded for the key so far (it is then recorded)."""
+        if 2 * (self.size + len(words)) > len(self.g):
+            self._grow(self.size + len(words))
+        slots = self._slots(words)
+        least = self.least
+        least[slots] = _BIG
+        np.minimum.at(least, slots, g)
+        keep = np.flatnonzero((g == least[slots]) & (g < self.g[slots]))
+        first = self.owner  # the first of the copies of equal least g
+        first[slots[keep]] = len(words)
+        np.minimum.at(first, slots[keep], keep)
+        keep = keep[first[slots[keep]] == keep]
+        self.g[slots[keep]] = g[keep]
+        return keep
+
+    def _grow(self, needed: int) -> None:
+        used = self.keys[:, 0] != _EMPTY
+        words, g = self.keys[used], self.g[used]
+        capacity = len(self.g)
+        while 2 * needed > capacity:
+            capacity *= 2
+        self._allocate(capacity)
+        self.size = 0
+        self.g[self._slots(words)] = g
 
 
 def agent_moves(model, automaton, h, i: int, cell, specs: tuple, config, k: int, delay: int) -> list[tuple]:
@@ -285,7 +354,8 @@ def batched_search(model, automata, heuristics, *, horizon: int, delay: int, bud
     store = _Store(horizon)
     # joint row -> least g generated; a joint node is pushed only when its g improves, so every open copy but the
     # cheapest is stale, and a stale copy's successors are never cheaper than those already generated
-    best: list[dict] = [{} for _ in range(horizon + 1)]
+    best = [_Closed(len(keys.layout)) for _ in range(horizon + 1)]
+    seen0: set = set()
     # open list: f -> level (k n + j: step k, agent j moves next) -> chunks of (rows, g, hold, hnew, store index);
     # a row is the joint node's cells and configurations, then the choices of agents 0 .. j-1 (-1 after them)
     open_: dict[int, dict[int, list]] = {}
@@ -302,10 +372,10 @@ def batched_search(model, automata, heuristics, *, horizon: int, delay: int, bud
         if _INF in values:
             continue
         row = [ids.cell(c) for c in model.initial] + [ids.config(i, c) for i, c in enumerate(configs)]
-        key = keys(np.array([row], dtype=np.int64))[0]
-        if key in best[0]:
+        key = tuple(row)
+        if key in seen0:
             continue
-        best[0][key] = 0
+        seen0.add(key)
         rows0.append(row + [-1] * (2 * n))
         h0.append([int(v) for v in values])
     if not rows0:
@@ -358,13 +428,7 @@ def batched_search(model, automata, heuristics, *, horizon: int, delay: int, bud
         # the joint step is complete: new joint nodes at step k + 1
         joint = rows[:, 2 * n :]
         words = keys.words(joint)
-        keep = _cheapest_per_row(words, g)  # the cheapest copy of each new joint node
-        key_list = keys.hashable(words[keep])
-        best_next = best[k + 1]
-        old = np.fromiter(map(best_next.get, key_list, itertools.repeat(_BIG)), dtype=np.int64, count=len(keep))
-        better = g[keep] < old
-        keep = keep[better]
-        best_next.update(zip(itertools.compress(key_list, better.tolist()), g[keep].tolist(), strict=True))
+        keep = best[k + 1].improve(words, g)  # the cheapest copy of each new joint node, where it improves
         if len(keep):
             joint, g, hnew, sid, f = joint[keep], g[keep], hnew[keep], sid[keep], f[keep]
             child_sid = store.add(k + 1, joint, sid)
