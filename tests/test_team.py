@@ -333,6 +333,29 @@ def _check_optimal(model, formulas, horizon, outcome, expected):
 
 
 @settings(max_examples=60, deadline=None)
+@given(line_problems(), st.integers(1, 6))
+def test_k_best_runs_with_the_estimate_cost_the_same(case, count):
+    """Steps 1-2's enumeration of each agent's cheapest runs gives the same costs, best first, when ordered by
+    the exact cost-to-go estimate (A*) as by cost alone, and every run it returns is an accepting run."""
+    from mitlplan.automata.alternating import FormulaAutomaton
+    from mitlplan.team.centralized import _cost_to_go
+    from mitlplan.team.synthesis import plan_agent, reachable_cells
+    from mitlplan.wts.search import Budget
+
+    model, formulas, horizon = case
+    reach = reachable_cells(model, horizon)
+    for i, phi in enumerate(formulas):
+        aut = FormulaAutomaton(phi, scale=1)
+        plain = plan_agent(model, i, aut, horizon=horizon, reach=reach, count=count)
+        h = _cost_to_go(model, i, aut, horizon=horizon, reach=reach, budget=Budget(None, None))
+        directed = plan_agent(model, i, aut, horizon=horizon, reach=reach, count=count, estimate=h)
+        assert [c for c, _ in directed] == [c for c, _ in plain]
+        assert len({cells for _, cells in directed}) == len(directed)
+        for _, cells in directed:
+            assert holds(phi, TimedWord.finite(_word(model, i, cells)))
+
+
+@settings(max_examples=60, deadline=None)
 @given(line_problems())
 def test_both_centralized_searches_are_complete_and_optimal(case):
     """The batched search (numpy, default) and the node-by-node A* find the brute-force optimum, or prove that none

@@ -364,6 +364,7 @@ def plan_agent(
     budget: Budget | None = None,
     protect: bool = True,
     prefer: tuple | None = None,
+    estimate: Callable | None = None,
 ) -> list[tuple[int, tuple]]:
     """Up to ``count`` cheapest accepting runs of agent ``i``: ``[(cost, cells), ...]``, distinct, best first.
 
@@ -390,6 +391,15 @@ def plan_agent(
         How many runs (default 1).
     budget : Budget, optional
         The search budget.
+    protect : bool, optional
+        Keep the fixed neighbours' transitions valid (default True).
+    prefer : tuple, optional
+        A run of agent ``i`` to stay close to among runs of equal cost.
+    estimate : callable, optional
+        ``estimate(((cell, k), configuration))``: a consistent lower bound on the cost still to come (``inf``: the
+        agent cannot finish), such as :func:`mitlplan.team.centralized._cost_to_go`; the enumeration is then
+        ordered by cost plus estimate (A*) and never enters nodes estimated ``inf``. The costs returned are the
+        same; among runs of equal cost others may be returned. Not with ``prefer`` (its costs are scaled).
 
     Returns
     -------
@@ -424,25 +434,36 @@ def plan_agent(
         (_cell, k), config = node
         return k == horizon and automaton.is_final(config)
 
+    if estimate is not None and prefer is not None:
+        raise ValueError("plan_agent: an estimate cannot be combined with prefer (its costs are scaled)")
     return _k_best(initial, ctx.successors, final, count, budget, project=lambda node: node[0][0],
-                   depth=lambda node: node[0][1])
+                   depth=lambda node: node[0][1], estimate=estimate)
 
 
-def _k_best(initial, successors, final, count, budget, *, project, depth=None) -> list[tuple[int, tuple]]:
+def _k_best(initial, successors, final, count, budget, *, project, depth=None,
+            estimate=None) -> list[tuple[int, tuple]]:  # fmt: skip
     """Best-first enumeration of paths to final nodes (each node expanded at most ``count`` times).
 
-    Ties in cost go to the deeper node (``depth(node)``), which reaches a final layer sooner.
+    Ties in cost go to the deeper node (``depth(node)``), which reaches a final layer sooner. With a consistent
+    ``estimate`` (0 at final nodes) the order is by cost plus estimate: Dijkstra's order on the reduced weights
+    ``w + estimate(next) - estimate(node) >= 0``, which shift every path's cost by the same ``estimate(start)``, so
+    the same paths are enumerated; nodes estimated ``inf`` cannot reach a final node and are left out.
     """
     depth = depth or (lambda node: 0)
+    estimate = estimate or (lambda node: 0)
     tie = itertools.count()
-    heap = [(0, -depth(node), next(tie), node, None) for node in initial]
+    heap = []
+    for node in initial:
+        h = estimate(node)
+        if h != float("inf"):
+            heap.append((h, -depth(node), next(tie), node, None, 0))
     heapq.heapify(heap)
     expanded: dict = {}
     pushed: dict = {}
     found: list[tuple[int, tuple]] = []
     seen: set = set()
     while heap and len(found) < count:
-        cost, _, _, node, back = heapq.heappop(heap)
+        _f, _, _, node, back, cost = heapq.heappop(heap)
         times = expanded.get(node, 0)
         if times >= count:
             continue
@@ -469,7 +490,9 @@ def _k_best(initial, successors, final, count, budget, *, project, depth=None) -
                 if c >= pushed.get(nxt, float("inf")):
                     continue
                 pushed[nxt] = c
-            heapq.heappush(heap, (c, -depth(nxt), next(tie), nxt, chain))
+            h = estimate(nxt)
+            if h != float("inf"):
+                heapq.heappush(heap, (c + h, -depth(nxt), next(tie), nxt, chain, c))
     return found
 
 
@@ -575,9 +598,13 @@ def paper_steps(model, automata, *, horizon, budget, runs_per_agent=20, max_comb
     ('paper steps 1-3 (individual runs, consistency check)', (0, 1, 2, 3))
     """
     reach = reach if reach is not None else reachable_cells(model, horizon, budget=budget)
+    from .centralized import _cost_to_go  # (it builds on this module)
+
     lists = []
     for i, aut in enumerate(automata):
-        lists.append(plan_agent(model, i, aut, horizon=horizon, reach=reach, count=runs_per_agent, budget=budget))
+        estimate = _cost_to_go(model, i, aut, horizon=horizon, reach=reach, budget=budget)
+        lists.append(plan_agent(model, i, aut, horizon=horizon, reach=reach, count=runs_per_agent, budget=budget,
+                                estimate=estimate))  # fmt: skip
     stats = {"runs_per_agent": [len(lst) for lst in lists], "combinations_checked": 0}
     for idx in _combinations_by_cost(lists, max_combinations):
         stats["combinations_checked"] += 1
