@@ -353,6 +353,11 @@ def test_k_best_runs_with_the_estimate_cost_the_same(case, count):
         assert len({cells for _, cells in directed}) == len(directed)
         for _, cells in directed:
             assert holds(phi, TimedWord.finite(_word(model, i, cells)))
+        counted = Budget(None, None)
+        assert plan_agent(model, i, aut, horizon=horizon, reach=reach, count=count, budget=counted) == plain
+        for limit in (counted.edges, counted.edges - 1)[: 1 + (counted.edges > 0)]:  # enough moves; one short
+            limited = plan_agent(model, i, aut, horizon=horizon, reach=reach, count=count, give_up_after=limit)
+            assert limited == (plain if limit >= counted.edges else None)
 
 
 @settings(max_examples=60, deadline=None)

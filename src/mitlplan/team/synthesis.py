@@ -365,7 +365,8 @@ def plan_agent(
     protect: bool = True,
     prefer: tuple | None = None,
     estimate: Callable | None = None,
-) -> list[tuple[int, tuple]]:
+    give_up_after: int | None = None,
+) -> list[tuple[int, tuple]] | None:
     """Up to ``count`` cheapest accepting runs of agent ``i``: ``[(cost, cells), ...]``, distinct, best first.
 
     With ``protect`` (default) the fixed neighbours' transitions must stay valid with agent ``i``'s cells; without
@@ -400,11 +401,13 @@ def plan_agent(
         agent cannot finish), such as :func:`mitlplan.team.centralized._cost_to_go`; the enumeration is then
         ordered by cost plus estimate (A*) and never enters nodes estimated ``inf``. The costs returned are the
         same; among runs of equal cost others may be returned. Not with ``prefer`` (its costs are scaled).
+    give_up_after : int, optional
+        Return ``None`` once the enumeration has generated more than this many moves (edges) without ending.
 
     Returns
     -------
-    list of tuple
-        ``(cost in ticks, cells per step)``, best first.
+    list of tuple or None
+        ``(cost in ticks, cells per step)``, best first (None: ``give_up_after`` reached).
 
     Raises
     ------
@@ -437,17 +440,18 @@ def plan_agent(
     if estimate is not None and prefer is not None:
         raise ValueError("plan_agent: an estimate cannot be combined with prefer (its costs are scaled)")
     return _k_best(initial, ctx.successors, final, count, budget, project=lambda node: node[0][0],
-                   depth=lambda node: node[0][1], estimate=estimate)
+                   depth=lambda node: node[0][1], estimate=estimate, give_up_after=give_up_after)
 
 
-def _k_best(initial, successors, final, count, budget, *, project, depth=None,
-            estimate=None) -> list[tuple[int, tuple]]:  # fmt: skip
+def _k_best(initial, successors, final, count, budget, *, project, depth=None, estimate=None,
+            give_up_after=None) -> list[tuple[int, tuple]] | None:  # fmt: skip
     """Best-first enumeration of paths to final nodes (each node expanded at most ``count`` times).
 
     Ties in cost go to the deeper node (``depth(node)``), which reaches a final layer sooner. With a consistent
     ``estimate`` (0 at final nodes) the order is by cost plus estimate: Dijkstra's order on the reduced weights
     ``w + estimate(next) - estimate(node) >= 0``, which shift every path's cost by the same ``estimate(start)``, so
-    the same paths are enumerated; nodes estimated ``inf`` cannot reach a final node and are left out.
+    the same paths are enumerated; nodes estimated ``inf`` cannot reach a final node and are left out. ``None``
+    once more than ``give_up_after`` moves have been generated.
     """
     depth = depth or (lambda node: 0)
     estimate = estimate or (lambda node: 0)
@@ -482,6 +486,10 @@ def _k_best(initial, successors, final, count, budget, *, project, depth=None,
             continue
         moves = successors(node)
         budget.edges += len(moves)
+        if give_up_after is not None:
+            give_up_after -= len(moves)
+            if give_up_after < 0:
+                return None
         for nxt, w, _a in moves:
             if expanded.get(nxt, 0) >= count:
                 continue
@@ -602,9 +610,14 @@ def paper_steps(model, automata, *, horizon, budget, runs_per_agent=20, max_comb
 
     lists = []
     for i, aut in enumerate(automata):
-        estimate = _cost_to_go(model, i, aut, horizon=horizon, reach=reach, budget=budget)
-        lists.append(plan_agent(model, i, aut, horizon=horizon, reach=reach, count=runs_per_agent, budget=budget,
-                                estimate=estimate))  # fmt: skip
+        moves = _PLAIN_MOVES * sum(len(cells) for cells in reach[i])
+        runs = plan_agent(model, i, aut, horizon=horizon, reach=reach, count=runs_per_agent, budget=budget,
+                          give_up_after=moves)  # fmt: skip
+        if runs is None:  # a long enumeration: again in A* order with the agent's exact cost-to-go
+            estimate = _cost_to_go(model, i, aut, horizon=horizon, reach=reach, budget=budget)
+            runs = plan_agent(model, i, aut, horizon=horizon, reach=reach, count=runs_per_agent, budget=budget,
+                              estimate=estimate)  # fmt: skip
+        lists.append(runs)
     stats = {"runs_per_agent": [len(lst) for lst in lists], "combinations_checked": 0}
     for idx in _combinations_by_cost(lists, max_combinations):
         stats["combinations_checked"] += 1
@@ -615,6 +628,13 @@ def paper_steps(model, automata, *, horizon, budget, runs_per_agent=20, max_comb
     stats["agents_without_runs"] = empty
     # an agent without an individual run even over-approximated: nothing can satisfy it
     return SynthesisOutcome(None, "paper steps 1-3", proven_infeasible=bool(empty), stats=stats)
+
+
+# moves per reachable (cell, step) of the agent that steps 1-2's enumeration by cost alone may generate before the
+# agent's exact cost-to-go is computed (a backward pass over all those pairs, vectorised) and the enumeration
+# restarts in A* order: long enumerations over large over-approximated Posts (the paper's example) gain, short
+# ones (most agents) do not pay for the estimate
+_PLAIN_MOVES = 20
 
 
 def _prioritized_once(model, automata, *, horizon, budget, reach, order, max_rounds, stats):
