@@ -378,6 +378,29 @@ def test_both_centralized_searches_are_complete_and_optimal(case):
         _check_optimal(model, formulas, horizon, outcome, expected)
 
 
+@settings(max_examples=40, deadline=None)
+@given(line_problems())
+def test_batched_search_with_tables_that_grow(case):
+    """The batched search with each step's hash table starting at 4 slots (so it grows, and keys collide, inside
+    the search) still finds the brute-force optimum or proves that none exists."""
+    import mitlplan.team.batched as batched
+    from mitlplan.automata.alternating import FormulaAutomaton
+    from mitlplan.team.centralized import centralized
+    from mitlplan.wts.search import Budget
+
+    model, formulas, horizon = case
+    expected = _brute_force(model, formulas, horizon)
+    capacity = batched._CLOSED_CAPACITY
+    batched._CLOSED_CAPACITY = 4
+    try:
+        automata = [FormulaAutomaton(phi, scale=1) for phi in formulas]
+        outcome = centralized(model, automata, horizon=horizon, budget=Budget(None, None), search="batched")
+    finally:
+        batched._CLOSED_CAPACITY = capacity
+    assert outcome.stats["search"] == "batched"
+    _check_optimal(model, formulas, horizon, outcome, expected)
+
+
 @settings(max_examples=60, deadline=None)
 @given(line_problems())
 def test_cost_to_go_tables_equal_the_recursion(case):
@@ -448,8 +471,8 @@ def test_closed_table_keeps_the_least_g_per_key(n_words, batches):
 
     table, oracle = _Closed(n_words, capacity=4), {}
     for batch in batches:
-        words = np.array([[key * (w + 1) % 7 + (w == 0) * key for w in range(n_words)] for key, _g in batch],
-                         dtype=np.int64).reshape(len(batch), n_words)  # fmt: skip
+        digits = [[key // 3**w % 3 for w in range(n_words - 1)] + [key // 3 ** (n_words - 1)] for key, _g in batch]
+        words = np.array(digits, dtype=np.int64).reshape(len(batch), n_words)  # keys differ in later words only
         g = np.array([g for _key, g in batch], dtype=np.int64)
         keep = table.improve(words, g).tolist()
         least = {}

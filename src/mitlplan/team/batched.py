@@ -117,6 +117,7 @@ class _Keys:
 
 
 _EMPTY = -1  # first word of a free slot (packed words are never negative)
+_CLOSED_CAPACITY = 1 << 12  # initial slots of each step's table (it doubles while more than half full)
 _MULTIPLIERS = np.array([0x9E3779B97F4A7C15, 0xC2B2AE3D27D4EB4F, 0x165667B19E3779F9, 0xD6E8FEB86659FD93],
                         dtype=np.uint64)  # fmt: skip
 
@@ -354,7 +355,7 @@ def batched_search(model, automata, heuristics, *, horizon: int, delay: int, bud
     store = _Store(horizon)
     # joint row -> least g generated; a joint node is pushed only when its g improves, so every open copy but the
     # cheapest is stale, and a stale copy's successors are never cheaper than those already generated
-    best = [_Closed(len(keys.layout)) for _ in range(horizon + 1)]
+    best = [_Closed(len(keys.layout), _CLOSED_CAPACITY) for _ in range(horizon + 1)]
     seen0: set = set()
     # open list: f -> level (k n + j: step k, agent j moves next) -> chunks of (rows, g, hold, hnew, store index);
     # a row is the joint node's cells and configurations, then the choices of agents 0 .. j-1 (-1 after them)
