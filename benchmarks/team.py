@@ -15,7 +15,8 @@ Decentralized runs found are verified afterwards (step 5, ``verify_run``, not ti
 table (alone with ``--flow``) runs best response on the same instances with ``abstraction.transitions: flow``.
 
 Strategies per instance: ``paper`` (steps 1-3, falling back to the centralized product as the library does),
-``prioritized`` (likewise), ``centralized`` (on-the-fly A*, batched) and ``explicit``: the whole reachable joint product
+``prioritized`` (likewise), ``centralized`` (on-the-fly A*, batched), ``milp`` (the integer program of
+``mitlplan.team.integer``) and ``explicit``: the whole reachable joint product
 ``T_p x A_p`` is built breadth first, then searched backwards (the "explicit product first" baseline); it is
 skipped above ``--explicit-max`` states. At the end (or alone with ``--throughput``): the centralized search by
 itself, batched against node-by-node A*, with states per second.
@@ -276,10 +277,25 @@ def run_strategy(problem, strategy: str, timeout: float) -> dict:
         "method": plan.method,
         "seconds": wall,
         "states": st.get("product_states"),
+        "variables": st.get("variables"),
         "stages": stages,
         "rate": (st.get("product_states") or 0) / central if central and strategy == "centralized" else None,
         **realisation(st),
     }
+
+
+def strategy_cell(name: str, problem, strategy: str, timeout: float, unverified: list, optimal: list) -> str:
+    """One column of the family table for ``synthesize(strategy=...)`` end to end; the number is the product
+    states expanded (the program's variables for ``milp``). Unverified plans and those verified only with the
+    optimal inputs go to the lists printed under the table."""
+    r = run_strategy(problem, strategy, timeout)
+    tag = {"solved": "ok" if r["verified"] else "ok*", "infeasible": "inf", "budget_exhausted": "T/O"}
+    if r["status"] == "solved" and not r["verified"]:
+        unverified.append(ratios_line(name, strategy, r))
+    elif r["verified"] and r["realised_by"] == "optimal inputs":
+        optimal.append(ratios_line(name, strategy, r) + " (used)")
+    count = r["variables"] if strategy == "milp" else r["states"]
+    return f"{tag[r['status']]} {r['seconds']:6.2f}s {count or 0:>8}"
 
 
 def realisation(stats: dict) -> dict:
@@ -332,7 +348,7 @@ def machine() -> str:
 def paper_example(timeout: float) -> None:
     data = yaml.safe_load((ROOT / "examples" / "paper_acc2017.yaml").read_text(encoding="utf-8"))
     print("== paper example (examples/paper_acc2017.yaml): end-to-end seconds per strategy and stage")
-    for strategy in ("auto", "paper", "best_response", "prioritized", "centralized"):
+    for strategy in ("auto", "paper", "best_response", "prioritized", "centralized", "milp"):
         t0 = time.perf_counter()
         problem = parse_scenario(data).problem()
         r = run_strategy(problem, strategy, timeout)
@@ -410,10 +426,11 @@ def main() -> None:
         "\n== family: seconds from the problem (abstraction is lazy, so it is inside the search), product states; "
         f"timeout {args.timeout:g} s per run.\n   paper / best response / prioritized: the decentralized stage "
         f"alone (no centralized fallback); centralized: synthesize(strategy='centralized') end to end, "
-        f"N <= {args.central_max}; "
+        f"N <= {args.central_max}; milp: synthesize(strategy='milp') end to end (the number: the program's "
+        "variables); "
         f"explicit: N <= {args.explicit_n}"
     )
-    cols = ("paper (1-3)", "best response", "prioritized", "centralized", "explicit")
+    cols = ("paper (1-3)", "best response", "prioritized", "centralized", "milp", "explicit")
     print(f"{'instance':<14} {'cells':>5} " + " ".join(f"{c:>26}" for c in cols))
     unverified: list[str] = []
     optimal: list[str] = []  # verified only with the optimal inputs
@@ -429,15 +446,10 @@ def main() -> None:
             elif r["status"] == "ok" and r["realised_by"] == "optimal inputs":
                 optimal.append(ratios_line(data["name"], which, r) + " (used)")
         if n <= args.central_max:
-            r = run_strategy(problem, "centralized", args.timeout)
-            tag = {"solved": "ok" if r["verified"] else "ok*", "infeasible": "inf", "budget_exhausted": "T/O"}
-            cells.append(f"{tag[r['status']]} {r['seconds']:6.2f}s {r['states'] or 0:>8}")
-            if r["status"] == "solved" and not r["verified"]:
-                unverified.append(ratios_line(data["name"], "centralized", r))
-            elif r["verified"] and r["realised_by"] == "optimal inputs":
-                optimal.append(ratios_line(data["name"], "centralized", r) + " (used)")
+            cells.append(strategy_cell(data["name"], problem, "centralized", args.timeout, unverified, optimal))
         else:
             cells.append("skipped")
+        cells.append(strategy_cell(data["name"], problem, "milp", args.timeout, unverified, optimal))
         if n <= args.explicit_n:
             e = explicit_product(problem, max_states=args.explicit_max, timeout=args.timeout)
             cells.append(f"{e['status'][:4]} {e['seconds']:6.2f}s {e['states']:>8}")

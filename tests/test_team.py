@@ -5,6 +5,7 @@ from __future__ import annotations
 import copy
 import itertools
 import json
+import os
 from fractions import Fraction
 from pathlib import Path
 
@@ -25,7 +26,7 @@ from mitlplan.team.synthesis import JointRun, TeamModel, consistency_violations,
 ROOT = Path(__file__).resolve().parents[1]
 
 EXAMPLES = Path(__file__).resolve().parents[1] / "examples"
-STRATEGIES = ("paper", "prioritized", "centralized", "auto")
+STRATEGIES = ("paper", "prioritized", "centralized", "auto", "milp")
 
 
 def _data(name: str) -> dict:
@@ -656,3 +657,105 @@ def test_cli_solve_budgets_must_be_positive_as_in_the_scenario(capsys):
     assert "--max-states must be an int > 0, got 0" in capsys.readouterr().err
     assert main(["solve", "examples/paper_acc2017.yaml", "--timeout", "nan"]) == 2
     assert "--timeout must be a finite number of seconds > 0, got nan" in capsys.readouterr().err
+
+
+@st.composite
+def grid_problems(draw):
+    """Small random problems on a grid of whole unit cells (what strategy "milp" takes): 2-3 agents on a path or
+    a star, each cell labelled with none, one or both of p and q, tasks ``F_I a``, ``G_I a``, ``G_I !a`` and their
+    conjunctions."""
+    from mitlplan.abstraction import Region, decompose
+    from mitlplan.dynamics import CoupledSystem
+    from mitlplan.team.plan import Problem
+
+    nx, ny = draw(st.integers(2, 5)), draw(st.integers(1, 4))
+    n = draw(st.integers(2, 3))
+    edges = [(0, 1)] if n == 2 else draw(st.sampled_from([[(0, 1), (1, 2)], [(0, 1), (0, 2)]]))
+    labels = {(x, y): set(draw(st.sampled_from([(), (), ("p",), ("q",), ("p", "q")])))
+              for x in range(nx) for y in range(ny)}  # fmt: skip
+    for atom in ("p", "q"):  # each atom somewhere
+        labels[(draw(st.integers(0, nx - 1)), draw(st.integers(0, ny - 1)))].add(atom)
+    regions = [Region([(x, x + 1), (y, y + 1)], services) for (x, y), services in labels.items() if services]
+    dec = decompose([(0, nx), (0, ny)], regions, cell_size=1)
+    dt = draw(st.sampled_from([Fraction(1, 10), Fraction(1, 5)]))
+    horizon = draw(st.integers(1, 4))
+    starts = [(draw(st.integers(0, nx - 1)) + 0.5, draw(st.integers(0, ny - 1)) + 0.5) for _ in range(n)]
+    formulas = []
+    for _ in range(n):
+        parts = []
+        for _ in range(draw(st.integers(1, 2))):
+            a = draw(st.integers(0, horizon))
+            b = draw(st.integers(a, horizon))
+            kind = draw(st.sampled_from(["F[{a},{b}] {x}", "G[{a},{b}] {x}", "G[{a},{b}] !{x}"]))
+            parts.append(kind.format(a=a * dt, b=b * dt, x=draw(st.sampled_from("pq"))))
+        formulas.append(" & ".join(parts))
+    lam = draw(st.sampled_from([0.3, 0.5, 0.8]))
+    transitions = draw(st.sampled_from(["paper", "flow"]))
+    return Problem.build(CoupledSystem(n, edges, v_max=10), dec, starts=starts, services=[{"p", "q"}] * n,
+                         formulas=formulas, lam=lam, dt=dt, horizon=horizon, transitions=transitions)  # fmt: skip
+
+
+@settings(max_examples=int(os.environ.get("MITLPLAN_MILP_EXAMPLES", "80")), deadline=None)
+@given(grid_problems())
+def test_integer_program_agrees_with_the_centralized_product(problem):
+    """Strategy "milp" (HiGHS on integer coordinates, Post relaxed by tangent cuts, runs checked exactly) finds a
+    consistent joint run meeting every task exactly when the complete centralized search does, and otherwise proves
+    infeasibility."""
+    from mitlplan.automata.alternating import FormulaAutomaton
+    from mitlplan.team.centralized import centralized
+    from mitlplan.team.integer import integer_program_synthesis, unsupported
+    from mitlplan.wts.search import Budget, tick_scale
+
+    assert unsupported(problem) is None
+    model = problem.team_model()
+    formulas = [a.formula for a in problem.agents]
+    scale = tick_scale(formulas, [model.dt])
+    automata = [FormulaAutomaton(phi, scale=scale) for phi in formulas]
+    expected = centralized(model, automata, horizon=problem.horizon, budget=Budget(None, None))
+    outcome = integer_program_synthesis(problem, model)
+    assert (outcome.run is None) == (expected.run is None)
+    if outcome.run is None:
+        assert outcome.proven_infeasible and expected.proven_infeasible
+        return
+    assert consistency_violations(model, outcome.run) == []
+    for i, phi in enumerate(formulas):
+        word = TimedWord.finite([(model.label(i, c), k * model.dt) for k, c in enumerate(outcome.run.agent(i))])
+        assert holds(phi, word)
+
+
+def test_integer_program_says_what_it_cannot_plan(tmp_path, capsys):
+    """Strategy "milp" refuses, with one message naming the reason, problems outside its kind: an unsupported
+    task, an infinite horizon, cells cut by a region's boundary; and the team model alone (no geometry)."""
+    from dataclasses import replace
+
+    from mitlplan.team.integer import unsupported
+
+    base = parse_scenario(_data("two_agents"), source="two_agents.yaml").problem()
+    bad = replace(base, agents=(replace(base.agents[0], formula=parse_mitl("F[0,1] (a | !a)")), base.agents[1]))
+    assert unsupported(bad) == "agent r1's formula: 'a | !a' under F is not one of F_I a, G_I a, G_I !a (a an atom)"
+    with pytest.raises(ScenarioError, match="strategy 'milp' cannot plan this problem: agent r1's formula"):
+        synthesize(bad, strategy="milp")
+    assert "infinite runs" in unsupported(replace(base, horizon=None))
+    cut = _data("two_agents")
+    cut["regions"][0]["box"] = [[0, 1.5], [0, 2]]  # its boundary cuts the cells of the second column
+    assert "cut by region boundaries" in unsupported(parse_scenario(cut, source="cut.yaml").problem())
+    cut["synthesis"]["strategy"] = "milp"
+    path = tmp_path / "cut.yaml"
+    path.write_text(yaml.safe_dump(cut), encoding="utf-8")
+    assert main(["solve", str(path), "--out", str(tmp_path / "out")]) == 2
+    err = capsys.readouterr().err
+    assert "strategy 'milp' cannot plan this problem: cells cut by region boundaries" in err
+    assert "Traceback" not in err
+    with pytest.raises(ValueError, match="needs the problem's geometry"):
+        synthesize_team(base.team_model(), [a.formula for a in base.agents], horizon=base.horizon, strategy="milp")
+
+
+def test_integer_program_solves_the_paper_example_from_the_command_line(tmp_path):
+    """``mitlplan solve ... --strategy milp`` on the paper's example: a verified plan from the integer program."""
+    out = tmp_path / "milp"
+    assert main(["solve", str(EXAMPLES / "paper_acc2017.yaml"), "--out", str(out), "--strategy", "milp"]) == 0
+    plan = json.loads((out / "plan.json").read_text(encoding="utf-8"))
+    assert plan["status"] == "solved" and plan["method"] == "integer program (HiGHS)"
+    assert plan["verification"] == {"verified": True, "failures": []}
+    assert all(agent["satisfied"] for agent in plan["agents"])
+    assert plan["stats"]["attempts"][0]["strategy"] == "milp" and plan["stats"]["solves"] >= 1

@@ -32,7 +32,9 @@ from ..exact import format_fraction, to_fraction
 from ..logic import ast
 from ..logic.semantics import holds
 from ..logic.words import TimedWord
+from ..wts.budget import check_budget
 from .explain import explain_infeasible
+from .integer import integer_program_synthesis
 from .result import AgentReport, TeamPlan, _number, met_time  # noqa: F401 - re-exported
 from .synthesis import (
     STRATEGIES,
@@ -531,9 +533,10 @@ def synthesize(
         The problem.
     strategy : str, optional
         ``"auto"`` (default: best response, then prioritized, then centralized), ``"paper"``,
-        ``"best_response"``, ``"prioritized"`` or ``"centralized"``.
+        ``"best_response"``, ``"prioritized"``, ``"centralized"`` or ``"milp"`` (finite horizons on a 2-D grid of
+        whole cells, tasks ``F_I a``, ``G_I a``, ``G_I !a``: an integer program, :mod:`mitlplan.team.integer`).
     max_states : int or None, optional
-        State budget of the searches.
+        State budget of the searches (``milp`` has none but ``timeout``).
     timeout : float or None, optional
         Time budget in seconds.
     runs_per_agent : int, optional
@@ -592,9 +595,17 @@ def synthesize(
     formulas = [a.formula for a in problem.agents]
     seconds: dict[str, float] = {"abstraction": round(time.perf_counter() - t0, 6)}
     try:
-        outcome = synthesize_team(model, formulas, horizon=problem.horizon, strategy=strategy, max_states=max_states,
-                                  timeout=timeout, runs_per_agent=runs_per_agent,
-                                  max_combinations=max_combinations, progress=progress)  # fmt: skip
+        if strategy == "milp":
+            check_budget(max_states, timeout)
+            t1 = time.perf_counter()
+            outcome = integer_program_synthesis(problem, model, timeout=timeout)
+            found = {"strategy": "milp", "found": outcome.run is not None, **outcome.stats}
+            outcome.stats = {**outcome.stats, "stage_seconds": {"milp": round(time.perf_counter() - t1, 6)},
+                             "attempts": [found]}  # fmt: skip
+        else:
+            outcome = synthesize_team(model, formulas, horizon=problem.horizon, strategy=strategy,
+                                      max_states=max_states, timeout=timeout, runs_per_agent=runs_per_agent,
+                                      max_combinations=max_combinations, progress=progress)  # fmt: skip
     except SearchBudgetExceeded as exc:
         stats = {**exc.stats, "stage_seconds": seconds}
         return TeamPlan("budget_exhausted", "none", problem, stats=stats, message=str(exc))

@@ -742,7 +742,7 @@ def prioritized(model, automata, *, horizon, budget, orders=None, max_rounds=Non
     return SynthesisOutcome(None, "prioritized planning with conflict repair", stats=stats)
 
 
-STRATEGIES = ("auto", "paper", "prioritized", "best_response", "centralized")
+STRATEGIES = ("auto", "paper", "prioritized", "best_response", "centralized", "milp")
 
 
 def synthesize_team(
@@ -771,7 +771,8 @@ def synthesize_team(
         Steps of a finite plan, or None for lassos.
     strategy : str, optional
         ``"auto"`` (default: best response, then prioritized, then centralized), ``"paper"``,
-        ``"best_response"``, ``"prioritized"`` or ``"centralized"``.
+        ``"best_response"``, ``"prioritized"`` or ``"centralized"`` (``"milp"`` needs the problem's geometry:
+        :func:`mitlplan.team.plan.synthesize`).
     max_states : int or None, optional
         State budget.
     timeout : float or None, optional
@@ -811,6 +812,9 @@ def synthesize_team(
     """
     if strategy not in STRATEGIES:
         raise ValueError(f"strategy must be one of {', '.join(STRATEGIES)}, got {strategy!r}")
+    if strategy == "milp":
+        raise ValueError("strategy 'milp' needs the problem's geometry: call "
+                         "mitlplan.team.plan.synthesize(problem, strategy='milp')")  # fmt: skip
     check_budget(max_states, timeout)
     scale = tick_scale(formulas, [model.dt])
     automata = [FormulaAutomaton(phi, scale=scale) for phi in formulas]
