@@ -759,3 +759,29 @@ def test_integer_program_solves_the_paper_example_from_the_command_line(tmp_path
     assert plan["verification"] == {"verified": True, "failures": []}
     assert all(agent["satisfied"] for agent in plan["agents"])
     assert plan["stats"]["attempts"][0]["strategy"] == "milp" and plan["stats"]["solves"] >= 1
+
+
+@settings(max_examples=60, deadline=None)
+@given(grid_problems(), st.randoms(use_true_random=False))
+def test_integer_program_cuts_keep_every_transition_of_post(problem, rnd):
+    """The program's relaxation of ``Post_i`` is sound: at random cells of an agent and its neighbours, every target
+    of the library's exact ``Post_i`` satisfies every tangent cut, with 2 to 64 cuts per quadrant (so an infeasible
+    program proves infeasibility)."""
+    import numpy as np
+
+    from mitlplan.abstraction.transitions import transition_coefficients
+    from mitlplan.team.integer import cut_lines
+
+    model, dec = problem.team_model(), problem.decomposition
+    centres = dec.centres
+    for _ in range(20):
+        i = rnd.randrange(model.n_agents)
+        cell = rnd.randrange(len(centres))
+        specs = tuple(rnd.randrange(len(centres)) for _ in model.neighbors[i])
+        a, b = transition_coefficients(len(specs), problem.dt, problem.transitions)
+        centre = a * centres[cell] + b * sum((centres[j] for j in specs), np.zeros(2))
+        r = problem.lam * float(problem.system.v_max) * b
+        for target in model.post(i, cell, specs):
+            d = np.abs(centre - centres[target])
+            for cuts in (2, 8, 64):
+                assert all(ux * d[0] + uy * d[1] <= bound for ux, uy, bound in cut_lines(cuts, dec.h, r))

@@ -25,9 +25,11 @@ A solution is read back as a :class:`~mitlplan.team.synthesis.JointRun` and chec
 (:func:`~mitlplan.team.synthesis.consistency_violations`). A transition that only the cuts allow is either on the
 boundary of the rounded rectangle (``Post`` needs the box strictly within ``r``): its value of ``(|D_x|, |D_y|)``
 is then excluded for that agent at every step, or beyond it: the program is solved again with twice as many cuts.
-An infeasible program proves that no consistent joint run meets the tasks, so the answer is a definitive
-"infeasible", as from the centralized product. The program asks for any such run (no cost is
-minimised); step 5 verifies it like any other.
+An infeasible program means that no consistent joint run meets the tasks, and the answer is "infeasible", as from
+the exhausted product; HiGHS decides that in floating point with its tolerances, not in exact arithmetic, so it is
+a proof as far as its numerics hold (the coefficients here are in cell units, of order 1). The program asks for
+any such run (no cost is minimised, or the least total motion with ``objective="motion"``); step 5 verifies it
+like any other.
 """
 
 from __future__ import annotations
@@ -146,6 +148,7 @@ class _Program:
     """A sparse integer program built row by row (every variable integer, bounds ``[0, upper]``)."""
 
     def __init__(self) -> None:
+        self.cost: dict[int, float] = {}
         self.upper: list[float] = []
         self.rows: list[int] = []
         self.cols: list[int] = []
@@ -174,11 +177,46 @@ class _Program:
         n = len(self.upper)
         matrix = coo_array((self.vals, (self.rows, self.cols)), shape=(len(self.lo), n)).tocsr()
         options = {"disp": False} if time_limit is None else {"disp": False, "time_limit": max(time_limit, 0.01)}
-        return milp(np.zeros(n), constraints=LinearConstraint(matrix, self.lo, self.hi), integrality=np.ones(n),
+        c = np.zeros(n)
+        for v, w in self.cost.items():
+            c[v] = w
+        return milp(c, constraints=LinearConstraint(matrix, self.lo, self.hi), integrality=np.ones(n),
                     bounds=Bounds(np.zeros(n), np.array(self.upper)), options=options)  # fmt: skip
 
 
-def _program(problem, model, cuts: int, excluded: dict[int, set] | None = None):
+def cut_lines(cuts: int, h: tuple[float, float], r: float) -> list[tuple[float, float, float]]:
+    """``(u_x, u_y, bound)`` per direction: ``u_x |D_x| + u_y |D_y| <= bound`` holds for every ``D`` within ``r``
+    of the rectangle of half-sides ``h / 2`` (its support function, with a little slack), ``cuts`` unit directions
+    ``u`` evenly spread over the first quadrant, the axes included.
+
+    Parameters
+    ----------
+    cuts : int
+        Directions.
+    h : tuple of float
+        The grid box sides.
+    r : float
+        ``Post``'s radius.
+
+    Returns
+    -------
+    list of tuple
+        The cuts.
+
+    Examples
+    --------
+    >>> [(round(ux, 3), round(uy, 3), round(b, 3)) for ux, uy, b in cut_lines(2, (1.0, 1.0), 1.2)]
+    [(1.0, 0.0, 1.7), (0.0, 1.0, 1.7)]
+    """
+    out = []
+    for t in range(cuts):
+        angle = (math.pi / 2) * t / max(1, cuts - 1)
+        ux, uy = math.cos(angle), math.sin(angle)
+        out.append((ux, uy, r + ux * h[0] / 2 + uy * h[1] / 2 + _SLACK * max(h)))
+    return out
+
+
+def _program(problem, model, cuts: int, excluded: dict[int, set] | None = None, objective: str = "none"):
     """The program for ``problem`` with ``cuts`` tangent directions per quadrant, and its coordinate variables.
 
     ``excluded[i]`` holds values ``(|D_x|, |D_y|)`` that agent ``i``'s transitions may not take: points on the
@@ -195,7 +233,6 @@ def _program(problem, model, cuts: int, excluded: dict[int, set] | None = None):
         gx, gy = grid[model.initial[i]]
         p.add({X[i][0]: 1}, gx, gx)
         p.add({Y[i][0]: 1}, gy, gy)
-    directions = [(math.pi / 2) * t / max(1, cuts - 1) for t in range(cuts)]
     for i in range(n):
         nb = model.neighbors[i]
         a, b = transition_coefficients(len(nb), problem.dt, problem.transitions)
@@ -219,9 +256,7 @@ def _program(problem, model, cuts: int, excluded: dict[int, set] | None = None):
                         p.add({**cf, below: reach}, -np.inf, value - gap - c0 + reach)  # D <= value - gap
                         p.add({**cf, above: -reach}, value + gap - c0 - reach, np.inf)  # D >= value + gap
                     p.add(dict.fromkeys(sides, 1), 1, np.inf)
-            for angle in directions:
-                ux, uy = math.cos(angle), math.sin(angle)
-                bound = r + ux * hx / 2 + uy * hy / 2 + _SLACK * max(hx, hy)
+            for ux, uy, bound in cut_lines(cuts, (hx, hy), r):
                 for sx in (1, -1):
                     for sy in (1, -1):
                         coeffs: dict[int, float] = {}
@@ -275,10 +310,22 @@ def _program(problem, model, cuts: int, excluded: dict[int, set] | None = None):
                             else:  # V >= limit - big (1 - z)
                                 p.add({V[i][k]: 1, z: -big}, limit - big, np.inf)
                         p.add(dict.fromkeys(sides, 1), 1, np.inf)
+    if objective == "motion":  # the agents' total motion in cells: u >= |V_{k+1} - V_k| per agent, axis, step
+        for i in range(n):
+            for V in (X, Y):
+                for k in range(horizon):
+                    u = p.var(np.inf)
+                    p.cost[u] = 1.0
+                    p.add({u: 1, V[i][k + 1]: -1, V[i][k]: 1}, 0, np.inf)
+                    p.add({u: 1, V[i][k + 1]: 1, V[i][k]: -1}, 0, np.inf)
     return p, X, Y, {xy: c for c, xy in grid.items()}
 
 
-def integer_program_synthesis(problem, model, *, timeout: float | None = None) -> SynthesisOutcome:
+OBJECTIVES = ("none", "motion")
+
+
+def integer_program_synthesis(problem, model, *, timeout: float | None = None,
+                              objective: str = "none") -> SynthesisOutcome:  # fmt: skip
     """A consistent joint run meeting every task, found by HiGHS, or a proof that none exists.
 
     Parameters
@@ -289,6 +336,10 @@ def integer_program_synthesis(problem, model, *, timeout: float | None = None) -
         ``problem.team_model()``: the exact ``Post`` every run is checked against.
     timeout : float or None, optional
         Seconds for HiGHS over all its solves.
+    objective : str, optional
+        ``"none"`` (default): the first run HiGHS finds. ``"motion"``: a run of least total motion (the sum over
+        agents and steps of the cells moved along each axis), which needs less input; when ``timeout`` stops HiGHS
+        first, the best run found so far (``stats["highs_status"]`` 1 instead of 0).
 
     Returns
     -------
@@ -315,6 +366,8 @@ def integer_program_synthesis(problem, model, *, timeout: float | None = None) -
     >>> outcome.method, outcome.run.agent(0), outcome.run.agent(1)
     ('integer program (HiGHS)', (0, 2, 4, 6), (6, 6, 6, 6))
     """
+    if objective not in OBJECTIVES:
+        raise ValueError(f"objective must be one of {', '.join(OBJECTIVES)}, got {objective!r}")
     reason = unsupported(problem)
     if reason is not None:
         raise ScenarioError(f"strategy 'milp' cannot plan this problem: {reason}")
@@ -323,7 +376,7 @@ def integer_program_synthesis(problem, model, *, timeout: float | None = None) -
     excluded: dict[int, set] = {}
     stats: dict = {}
     while True:
-        program, X, Y, cell_at = _program(problem, model, cuts, excluded)
+        program, X, Y, cell_at = _program(problem, model, cuts, excluded, objective)
         left = None if timeout is None else timeout - (time.perf_counter() - t0)
         result = program.solve(left)
         solves += 1
