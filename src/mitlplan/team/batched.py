@@ -145,9 +145,11 @@ class _Closed:
         self.least = np.empty(capacity, dtype=np.int64)  # scratch: least g per slot within one batch
 
     def _hash(self, words: np.ndarray) -> np.ndarray:
+        # each word is folded into the running state, which is multiplied and shifted after every word, so a word's
+        # position counts (a fixed mixing per word would let equal words a few positions apart cancel out)
         mixed = np.zeros(len(words), dtype=np.uint64)
         for w in range(words.shape[1]):
-            mixed ^= words[:, w].astype(np.uint64) * _MULTIPLIERS[w % len(_MULTIPLIERS)]
+            mixed = (mixed ^ words[:, w].astype(np.uint64)) * _MULTIPLIERS[w % len(_MULTIPLIERS)]
             mixed ^= mixed >> np.uint64(29)
         return ((mixed * _MULTIPLIERS[0]) >> np.uint64(64 - self.bits)).astype(np.int64)
 

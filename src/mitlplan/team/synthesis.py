@@ -399,8 +399,10 @@ def plan_agent(
     estimate : callable, optional
         ``estimate(((cell, k), configuration))``: a consistent lower bound on the cost still to come (``inf``: the
         agent cannot finish), such as :func:`mitlplan.team.centralized._cost_to_go`; the enumeration is then
-        ordered by cost plus estimate (A*) and never enters nodes estimated ``inf``. The costs returned are the
-        same; among runs of equal cost others may be returned. Not with ``prefer`` (its costs are scaled).
+        ordered by cost plus estimate (A*) and never enters nodes estimated ``inf``. The first run has the same
+        (optimal) cost; the later ones may differ, since neither order is an exact k-best (copies of one cell
+        sequence through different automaton configurations share each node's ``count`` expansions, and the two
+        orders expand them differently). Not with ``prefer`` (its costs are scaled).
     give_up_after : int, optional
         Return ``None`` once the enumeration has generated more than this many moves (edges) without ending.
 
@@ -450,8 +452,10 @@ def _k_best(initial, successors, final, count, budget, *, project, depth=None, e
     Ties in cost go to the deeper node (``depth(node)``), which reaches a final layer sooner. With a consistent
     ``estimate`` (0 at final nodes) the order is by cost plus estimate: Dijkstra's order on the reduced weights
     ``w + estimate(next) - estimate(node) >= 0``, which shift every path's cost by the same ``estimate(start)``, so
-    the same paths are enumerated; nodes estimated ``inf`` cannot reach a final node and are left out. ``None``
-    once more than ``give_up_after`` moves have been generated.
+    the first path found is a cheapest one in both orders; nodes estimated ``inf`` cannot reach a final node and
+    are left out. Paths after the first may differ: paths with the same projection share each node's ``count``
+    expansions, and the two orders spend them differently. ``None`` once more than ``give_up_after`` moves have
+    been generated.
     """
     depth = depth or (lambda node: 0)
     estimate = estimate or (lambda node: 0)
