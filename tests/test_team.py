@@ -790,3 +790,40 @@ def test_integer_program_cuts_keep_every_transition_of_post(problem, rnd):
             d = np.abs(centre - centres[target])
             for cuts in (2, 8, 64):
                 assert all(ux * d[0] + uy * d[1] <= bound for ux, uy, bound in cut_lines(cuts, dec.h, r))
+
+
+def _spread_star(n: int, transitions: str) -> dict:
+    """``benchmarks/team.py``'s ``family(n, "star", 20)``: leaves on a circle around the hub, each goal three cells
+    further out (the coupling pulls every leaf back towards the hub)."""
+    import math
+
+    cells, up = [(10, 10)], [(0, 1)]
+    for k in range(n - 1):
+        a = 2 * math.pi * k / (n - 1)
+        cells.append((10 + round(2.5 * math.cos(a)), 10 + round(2.5 * math.sin(a))))
+        up.append((round(math.cos(a)), round(math.sin(a))))
+    agents, regions = [], []
+    for i, ((cx, cy), (ux, uy)) in enumerate(zip(cells, up, strict=True)):
+        gx, gy = min(max(cx + 3 * ux, 0), 19), min(max(cy + 3 * uy, 0), 18)
+        regions.append({"name": f"goal{i}", "box": [[gx, gx + 1], [gy, gy + 2] if uy else [gy, gy + 1]],
+                        "services": [f"goal{i}"]})  # fmt: skip
+        formula = f"F[0.4,1.6] goal{i} & G[0,2] !danger" if i % 2 == 0 else f"F[0.6,1.4] goal{i}"
+        agents.append({"name": f"a{i}", "start": [cx + 0.5, cy + 0.5], "services": [f"goal{i}", "danger"],
+                       "formula": formula})  # fmt: skip
+    low = min(min(c[1] for c in cells), min(r["box"][1][0] for r in regions))
+    regions.append({"name": "danger", "box": [[0, 20], [low - 2, low - 1]], "services": ["danger"]})
+    return {"name": f"star{n}", "workspace": [[0, 20], [0, 20]], "regions": regions, "agents": agents,
+            "edges": [["a0", f"a{i}"] for i in range(1, n)], "v_max": 10,
+            "abstraction": {"lam": 0.6, "cell_size": 1, "dt": 0.2, "transitions": transitions}, "horizon": 10}
+
+
+def test_auto_takes_the_integer_program_run_where_the_decentralized_strategies_find_none():
+    """The spread-out star of six agents (flow transitions): best response and prioritized find no consistent joint
+    run, the integer program does, and auto returns it verified, before the centralized product."""
+    problem = parse_scenario(_spread_star(6, "flow"), source="star6.yaml").problem()
+    plan = synthesize(problem, timeout=120)
+    _check_plan(problem, plan)
+    assert plan.method == "integer program (HiGHS)"
+    tried = {a["strategy"]: a["found"] for a in plan.stats["attempts"]}
+    assert tried == {"best_response": False, "prioritized": False, "milp": True}
+    assert "centralized" not in plan.stats["stage_seconds"]

@@ -34,7 +34,7 @@ from ..logic.semantics import holds
 from ..logic.words import TimedWord
 from ..wts.budget import check_budget
 from .explain import explain_infeasible
-from .integer import integer_program_synthesis
+from .integer import integer_program_synthesis, unsupported
 from .result import AgentReport, TeamPlan, _number, met_time  # noqa: F401 - re-exported
 from .synthesis import (
     STRATEGIES,
@@ -532,9 +532,10 @@ def synthesize(
     problem : Problem
         The problem.
     strategy : str, optional
-        ``"auto"`` (default: best response, then prioritized, then centralized), ``"paper"``,
-        ``"best_response"``, ``"prioritized"``, ``"centralized"`` or ``"milp"`` (finite horizons on a 2-D grid of
-        whole cells, tasks ``F_I a``, ``G_I a``, ``G_I !a``: an integer program, :mod:`mitlplan.team.integer`).
+        ``"auto"`` (default: best response, then prioritized, then ``milp`` where it applies, then centralized),
+        ``"paper"``, ``"best_response"``, ``"prioritized"``, ``"centralized"`` or ``"milp"`` (finite horizons on a
+        2-D grid of whole cells, tasks ``F_I a``, ``G_I a``, ``G_I !a``: an integer program,
+        :mod:`mitlplan.team.integer`).
     max_states : int or None, optional
         State budget of the searches (``milp`` has none but ``timeout``).
     timeout : float or None, optional
@@ -603,9 +604,16 @@ def synthesize(
             outcome.stats = {**outcome.stats, "stage_seconds": {"milp": round(time.perf_counter() - t1, 6)},
                              "attempts": [found]}  # fmt: skip
         else:
+            milp = None
+            if strategy == "auto" and unsupported(problem) is None:  # auto tries the integer program before step 4
+
+                def milp(left):
+                    return integer_program_synthesis(problem, model, timeout=left)
+
             outcome = synthesize_team(model, formulas, horizon=problem.horizon, strategy=strategy,
                                       max_states=max_states, timeout=timeout, runs_per_agent=runs_per_agent,
-                                      max_combinations=max_combinations, progress=progress)  # fmt: skip
+                                      max_combinations=max_combinations, progress=progress,
+                                      integer_program=milp)  # fmt: skip
     except SearchBudgetExceeded as exc:
         stats = {**exc.stats, "stage_seconds": seconds}
         return TeamPlan("budget_exhausted", "none", problem, stats=stats, message=str(exc))

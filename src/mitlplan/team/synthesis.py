@@ -43,6 +43,7 @@ from fractions import Fraction
 from functools import lru_cache
 
 from ..automata.alternating import FormulaAutomaton
+from ..errors import SearchBudgetExceeded
 from ..logic import ast
 from ..wts.budget import check_budget
 from ..wts.search import Budget, tick_scale
@@ -747,6 +748,7 @@ def prioritized(model, automata, *, horizon, budget, orders=None, max_rounds=Non
 
 
 STRATEGIES = ("auto", "paper", "prioritized", "best_response", "centralized", "milp")
+_AUTO_MILP_SECONDS = 30.0  # auto's integer program without a time budget
 
 
 def synthesize_team(
@@ -760,6 +762,7 @@ def synthesize_team(
     runs_per_agent: int = 20,
     max_combinations: int = 2000,
     progress=None,
+    integer_program: Callable[[float | None], SynthesisOutcome] | None = None,
 ) -> SynthesisOutcome:
     """Run the chosen strategy with the centralized product as the complete fallback.
 
@@ -774,9 +777,9 @@ def synthesize_team(
     horizon : int or None
         Steps of a finite plan, or None for lassos.
     strategy : str, optional
-        ``"auto"`` (default: best response, then prioritized, then centralized), ``"paper"``,
-        ``"best_response"``, ``"prioritized"`` or ``"centralized"`` (``"milp"`` needs the problem's geometry:
-        :func:`mitlplan.team.plan.synthesize`).
+        ``"auto"`` (default: best response, then prioritized, then ``integer_program`` when given, then
+        centralized), ``"paper"``, ``"best_response"``, ``"prioritized"`` or ``"centralized"`` (``"milp"`` needs
+        the problem's geometry: :func:`mitlplan.team.plan.synthesize`).
     max_states : int or None, optional
         State budget.
     timeout : float or None, optional
@@ -787,6 +790,11 @@ def synthesize_team(
         For the paper's steps 1-3.
     progress : callable, optional
         Called with search statistics.
+    integer_program : callable, optional
+        ``integer_program(seconds)``: strategy ``milp`` for this problem
+        (:func:`mitlplan.team.integer.integer_program_synthesis`), which ``auto`` tries after ``prioritized`` and
+        before the centralized product, with half of the time left (30 s without a time budget). Only a run it
+        finds is taken: when it reports infeasibility the centralized product still decides, in exact arithmetic.
 
     Returns
     -------
@@ -852,6 +860,23 @@ def synthesize_team(
     elif horizon is not None and strategy == "paper":
         outcome = run_stage("paper", paper_steps, horizon=horizon, runs_per_agent=runs_per_agent,
                             max_combinations=max_combinations)  # fmt: skip
+    if (strategy == "auto" and horizon is not None and integer_program is not None and outcome.run is None
+            and not outcome.proven_infeasible):  # fmt: skip
+        t0 = time.perf_counter()
+        # at most half of the time left (the product search still gets the rest), or _AUTO_MILP_SECONDS when there
+        # is no time budget (HiGHS has no state budget to stop it)
+        left = _AUTO_MILP_SECONDS if budget.timeout is None else (budget.timeout - (t0 - budget.start)) / 2
+        try:
+            found = integer_program(left)
+            attempt = {"strategy": "milp", "found": found.run is not None,
+                       "proven_infeasible": found.proven_infeasible, **found.stats}  # fmt: skip
+        except SearchBudgetExceeded as exc:
+            found, attempt = None, {"strategy": "milp", "found": False, "stopped": str(exc), **exc.stats}
+        stages["milp"] = round(time.perf_counter() - t0, 6)
+        attempts.append(attempt)
+        log.info("stage milp: %s in %.3f s", "a joint run" if found and found.run else "no joint run", stages["milp"])
+        if found is not None and found.run is not None:
+            outcome = found
     if outcome is None or (outcome.run is None and not outcome.proven_infeasible):
         outcome = run_stage("centralized", centralized, horizon=horizon)
     outcome.stats = {**budget.stats(), "stage_seconds": stages, "attempts": attempts, "scale": scale}
