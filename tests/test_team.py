@@ -666,8 +666,9 @@ def test_cli_solve_budgets_must_be_positive_as_in_the_scenario(capsys):
 
 @st.composite
 def grid_problems(draw):
-    """Small random problems on a grid of whole unit cells (what strategy "milp" takes): 2-3 agents on a path or
-    a star, each cell labelled with none, one or both of p and q, tasks ``F_I a``, ``G_I a``, ``G_I !a`` and their
+    """Small random problems on a grid of whole square cells (what strategy "milp" takes), of side 1 or (the same
+    problem scaled, v_max too) 1e-6, 0.01 or 1000: 2-3 agents on a path or a star, each cell labelled with none,
+    one or both of p and q, tasks ``F_I a``, ``G_I a``, ``G_I !a`` and their
     conjunctions."""
     from mitlplan.abstraction import Region, decompose
     from mitlplan.dynamics import CoupledSystem
@@ -680,11 +681,14 @@ def grid_problems(draw):
               for x in range(nx) for y in range(ny)}  # fmt: skip
     for atom in ("p", "q"):  # each atom somewhere
         labels[(draw(st.integers(0, nx - 1)), draw(st.integers(0, ny - 1)))].add(atom)
-    regions = [Region([(x, x + 1), (y, y + 1)], services) for (x, y), services in labels.items() if services]
-    dec = decompose([(0, nx), (0, ny)], regions, cell_size=1)
+    unit = draw(st.sampled_from([1, 1, 1e-6, 0.01, 1000]))  # the same problem at another scale (v_max too)
+    regions = [Region([(x * unit, (x + 1) * unit), (y * unit, (y + 1) * unit)], services)
+               for (x, y), services in labels.items() if services]  # fmt: skip
+    dec = decompose([(0, nx * unit), (0, ny * unit)], regions, cell_size=unit)
     dt = draw(st.sampled_from([Fraction(1, 10), Fraction(1, 5)]))
     horizon = draw(st.integers(1, 4))
-    starts = [(draw(st.integers(0, nx - 1)) + 0.5, draw(st.integers(0, ny - 1)) + 0.5) for _ in range(n)]
+    starts = [((draw(st.integers(0, nx - 1)) + 0.5) * unit, (draw(st.integers(0, ny - 1)) + 0.5) * unit)
+              for _ in range(n)]  # fmt: skip
     formulas = []
     for _ in range(n):
         parts = []
@@ -696,7 +700,7 @@ def grid_problems(draw):
         formulas.append(" & ".join(parts))
     lam = draw(st.sampled_from([0.3, 0.5, 0.8]))
     transitions = draw(st.sampled_from(["paper", "flow"]))
-    return Problem.build(CoupledSystem(n, edges, v_max=10), dec, starts=starts, services=[{"p", "q"}] * n,
+    return Problem.build(CoupledSystem(n, edges, v_max=10 * unit), dec, starts=starts, services=[{"p", "q"}] * n,
                          formulas=formulas, lam=lam, dt=dt, horizon=horizon, transitions=transitions)  # fmt: skip
 
 

@@ -224,7 +224,10 @@ def _program(problem, model, cuts: int, excluded: dict[int, set] | None = None, 
     within ``r``)."""
     excluded = excluded or {}
     dec, horizon, n = problem.decomposition, problem.horizon, model.n_agents
-    (nx, ny), (hx, hy), (x_lo, y_lo) = dec.shape, dec.h, dec.lo
+    # lengths in units of the larger box side, so that HiGHS's absolute tolerances meet numbers of order 1
+    unit = max(dec.h)
+    (nx, ny), (hx, hy), (x_lo, y_lo) = dec.shape, (dec.h[0] / unit, dec.h[1] / unit), (dec.lo[0] / unit,
+                                                                                         dec.lo[1] / unit)
     grid = {c: tuple(int(v) for v in np.unravel_index(int(box), dec.shape)) for c, box in enumerate(dec.cell_box)}
     p = _Program()
     X = [[p.var(nx - 1) for _ in range(horizon + 1)] for _ in range(n)]
@@ -236,7 +239,7 @@ def _program(problem, model, cuts: int, excluded: dict[int, set] | None = None, 
     for i in range(n):
         nb = model.neighbors[i]
         a, b = transition_coefficients(len(nb), problem.dt, problem.transitions)
-        r = problem.lam * float(problem.system.v_max) * b
+        r = problem.lam * float(problem.system.v_max) * b / unit
         for k in range(horizon):
             # D = a x_i + b sum_j x_j - x'_i with x = lo + (index + 1/2) h, per axis: affine in the indices
             diff = []
@@ -248,6 +251,7 @@ def _program(problem, model, cuts: int, excluded: dict[int, set] | None = None, 
             gap = _GAP * min(hx, hy)
             reach = (abs(a) + b * len(nb) + 1) * max(nx * hx, ny * hy) + abs(diff[0][1]) + abs(diff[1][1]) + 1
             for ex, ey in sorted(excluded.get(i, ())):
+                ex, ey = ex / unit, ey / unit
                 for tx, ty in {(sx * ex, sy * ey) for sx in (1, -1) for sy in (1, -1)}:  # D != (tx, ty)
                     sides = []
                     for (cf, c0), value in ((diff[0], tx), (diff[1], ty)):
