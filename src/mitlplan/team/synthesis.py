@@ -748,7 +748,7 @@ def prioritized(model, automata, *, horizon, budget, orders=None, max_rounds=Non
 
 
 STRATEGIES = ("auto", "paper", "prioritized", "best_response", "centralized", "milp")
-_AUTO_MILP_SECONDS = 30.0  # auto's integer program without a time budget
+_AUTO_MILP_SECONDS = 10.0  # most seconds auto gives the integer program (it has no state budget to stop it)
 
 
 def synthesize_team(
@@ -793,7 +793,7 @@ def synthesize_team(
     integer_program : callable, optional
         ``integer_program(seconds)``: strategy ``milp`` for this problem
         (:func:`mitlplan.team.integer.integer_program_synthesis`), which ``auto`` tries after ``prioritized`` and
-        before the centralized product, with half of the time left (30 s without a time budget). Only a run it
+        before the centralized product, with half of the time left and at most 10 s. Only a run it
         finds is taken: when it reports infeasibility the centralized product still decides, in exact arithmetic.
 
     Returns
@@ -863,9 +863,12 @@ def synthesize_team(
     if (strategy == "auto" and horizon is not None and integer_program is not None and outcome.run is None
             and not outcome.proven_infeasible):  # fmt: skip
         t0 = time.perf_counter()
-        # at most half of the time left (the product search still gets the rest), or _AUTO_MILP_SECONDS when there
-        # is no time budget (HiGHS has no state budget to stop it)
-        left = _AUTO_MILP_SECONDS if budget.timeout is None else (budget.timeout - (t0 - budget.start)) / 2
+        # half of the time left at most (the product search still gets the rest), and _AUTO_MILP_SECONDS: on small
+        # problems with many transitions on the boundary of Post's balls the program is solved many times, where
+        # the product search answers in a fraction of a second
+        left = _AUTO_MILP_SECONDS
+        if budget.timeout is not None:
+            left = min(left, (budget.timeout - (t0 - budget.start)) / 2)
         try:
             found = integer_program(left)
             attempt = {"strategy": "milp", "found": found.run is not None,
