@@ -740,11 +740,17 @@ def test_integer_program_says_what_it_cannot_plan(tmp_path, capsys):
     from mitlplan.team.integer import unsupported
 
     base = parse_scenario(_data("two_agents"), source="two_agents.yaml").problem()
-    bad = replace(base, agents=(replace(base.agents[0], formula=parse_mitl("F[0,1] (a | !a)")), base.agents[1]))
-    assert unsupported(bad) == "agent r1's formula: 'a | !a' under F is not one of F_I a, G_I a, G_I !a (a an atom)"
+    bad = replace(base, agents=(replace(base.agents[0], formula=parse_mitl("G[0,0.6] F[0,0.4] a")), base.agents[1]))
+    assert unsupported(bad) == ("agent r1's formula: 'F[0,0.4] a' under G is not one of F_I a, G_I a, G_I !a "
+                                "(a an atom)")  # fmt: skip
     with pytest.raises(ScenarioError, match="strategy 'milp' cannot plan this problem: agent r1's formula"):
         synthesize(bad, strategy="milp")
     assert "infinite runs" in unsupported(replace(base, horizon=None))
+    for text in ("!F[0,1] !a", "F[0,1] a & true", "G[0,1] !!a | false"):  # the fragment after simplification and NNF
+        same = replace(base, agents=(replace(base.agents[0], formula=parse_mitl(text)), base.agents[1]))
+        assert unsupported(same) is None, text
+        plan = synthesize(same, strategy="milp")
+        assert plan.status == synthesize(same, strategy="centralized").status, text
     cut = _data("two_agents")
     cut["regions"][0]["box"] = [[0, 1.5], [0, 2]]  # its boundary cuts the cells of the second column
     assert "cut by region boundaries" in unsupported(parse_scenario(cut, source="cut.yaml").problem())

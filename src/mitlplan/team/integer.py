@@ -41,7 +41,8 @@ import numpy as np
 
 from ..abstraction.transitions import transition_coefficients
 from ..errors import ScenarioError, SearchBudgetExceeded
-from ..logic.ast import Always, And, Atom, Eventually, Formula, Not
+from ..logic.ast import Always, And, Atom, Constant, Eventually, Formula, Not, nnf
+from ..logic.simplify import simplify
 from .synthesis import JointRun, SynthesisOutcome, consistency_violations
 
 METHOD = "integer program (HiGHS)"
@@ -54,7 +55,15 @@ _MAX_SOLVES = 100
 
 
 def _conjuncts(phi: Formula) -> list[Formula]:
-    return _conjuncts(phi.left) + _conjuncts(phi.right) if isinstance(phi, And) else [phi]
+    """The conjuncts of ``phi`` after simplification and negation normal form (so ``!F_I a`` is ``G_I !a``, and a
+    conjunct ``true`` drops out)."""
+    return _parts(nnf(simplify(phi)))
+
+
+def _parts(phi: Formula) -> list[Formula]:
+    if isinstance(phi, And):
+        return _parts(phi.left) + _parts(phi.right)
+    return [] if isinstance(phi, Constant) and phi.value else [phi]
 
 
 def _task(part: Formula) -> tuple[str, Formula] | None:
