@@ -399,8 +399,10 @@ def integer_program_synthesis(problem, model, *, timeout: float | None = None,
                  "highs_status": int(result.status)}  # fmt: skip
         if result.status == 2:  # infeasible: no joint run of T_p meets the tasks
             return SynthesisOutcome(None, METHOD, proven_infeasible=True, stats=stats)
-        if result.x is None:
-            raise SearchBudgetExceeded(f"integer program: {result.message}", stats=stats)
+        if result.x is None:  # the time limit, or a solve error (no budget, but no answer either)
+            why = "its time limit" if result.status == 1 else "an error"
+            raise SearchBudgetExceeded(f"integer program: HiGHS stopped at {why} without an answer: {result.message}",
+                                       stats=stats)  # fmt: skip
         values = np.round(result.x).astype(np.int64)
         run = JointRun(tuple(tuple(cell_at[(int(values[X[i][k]]), int(values[Y[i][k]]))]
                                    for i in range(model.n_agents)) for k in range(problem.horizon + 1)))  # fmt: skip
