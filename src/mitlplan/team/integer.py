@@ -39,7 +39,7 @@ import time
 
 import numpy as np
 
-from ..abstraction.transitions import transition_coefficients
+from ..abstraction.transitions import ball, transition_coefficients
 from ..errors import ScenarioError, SearchBudgetExceeded
 from ..logic.ast import Always, And, Atom, Constant, Eventually, Formula, Not, nnf
 from ..logic.simplify import simplify
@@ -432,10 +432,9 @@ def integer_program_synthesis(problem, model, *, timeout: float | None = None,
 
 def _difference(problem, model, run: JointRun, i: int, k: int) -> tuple[tuple[float, float], float]:
     """``D`` (Post's ball centre minus the target cell's centre) of agent ``i``'s transition at step ``k``, and
-    Post's radius."""
-    centres = problem.decomposition.centres
-    nb = model.neighbors[i]
-    a, b = transition_coefficients(len(nb), problem.dt, problem.transitions)
-    centre = a * centres[run.cells[k][i]] + b * sum((centres[run.cells[k][j]] for j in nb), np.zeros(2))
-    d = centre - centres[run.cells[k + 1][i]]
-    return (float(d[0]), float(d[1])), problem.lam * float(problem.system.v_max) * b
+    Post's radius (the ball of :func:`~mitlplan.abstraction.transitions.ball`)."""
+    specs = tuple(run.cells[k][j] for j in model.neighbors[i])
+    centre, radius, _f = ball(problem.decomposition, problem.system, i, run.cells[k][i], specs, lam=problem.lam,
+                              dt=problem.dt, transitions=problem.transitions)  # fmt: skip
+    d = centre - problem.decomposition.centres[run.cells[k + 1][i]]
+    return (float(d[0]), float(d[1])), float(radius)
