@@ -98,6 +98,23 @@ def test_infeasible_names_agent_and_earliest_time():
         assert plan.to_json()["status"] == "infeasible"
 
 
+def test_the_explanation_of_infeasibility_keeps_to_its_time():
+    """``explain_infeasible(timeout=)``: with no time at all it says that it ran out instead of computing; with
+    enough it gives the same lines as without a limit; ``synthesize`` hands it the time its own search left."""
+    from mitlplan.team.explain import explain_infeasible
+
+    data = _data("two_agents")
+    data["agents"][1]["formula"] = "F[0,0.2] b"
+    problem = parse_scenario(data).problem()
+    full = explain_infeasible(problem)
+    assert "agent r2: cannot meet F[0,0.2] b even alone" in full
+    assert explain_infeasible(problem, timeout=60) == full
+    none_left = explain_infeasible(problem, timeout=0)
+    assert none_left.startswith("infeasible: no consistent joint run")
+    assert "ran out" in none_left and "cannot meet" not in none_left
+    assert synthesize(problem, strategy="centralized", timeout=60).message == full
+
+
 def test_an_agent_without_a_next_cell_makes_the_problem_infeasible_not_a_crash():
     """r2's ball from cell 2 lies outside the strip (dt 2.5 overshoots), so no joint run has 2 steps."""
     data = {"name": "overshoot", "workspace": [[0, 6], [0, 1]],
@@ -837,3 +854,16 @@ def test_auto_takes_the_integer_program_run_where_the_decentralized_strategies_f
     tried = {a["strategy"]: a["found"] for a in plan.stats["attempts"]}
     assert tried == {"best_response": False, "prioritized": False, "milp": True}
     assert "centralized" not in plan.stats["stage_seconds"]
+
+
+def test_an_exhausted_budget_keeps_the_attempts_made_before_it():
+    """``budget_exhausted`` still says what was tried: the strategies that ended without a run, and the stage that
+    ran out (with the message), with their seconds."""
+    problem = parse_scenario(_spread_star(4, "paper"), source="star4.yaml").problem()
+    plan = synthesize(problem, strategy="prioritized", max_states=5_000)
+    assert plan.status == "budget_exhausted"
+    tried = [(a["strategy"], a["found"]) for a in plan.stats["attempts"]]
+    assert tried == [("prioritized", False), ("centralized", False)]
+    assert "max_states=5000" in plan.stats["attempts"][-1]["stopped"]
+    assert {"abstraction", "reachable cells", "prioritized", "centralized"} <= set(plan.stats["stage_seconds"])
+    assert plan.stats["product_states"] > 5_000

@@ -8,6 +8,7 @@ over the neighbours' cells where that is cheap (``Problem.team_model(exact_neigh
 
 from __future__ import annotations
 
+import time
 from collections import Counter
 from typing import TYPE_CHECKING
 
@@ -39,15 +40,16 @@ class _AgentAlone:
         return [(t, self.model.dt, None) for t in sorted(self.model.post(self.i, cell, self.specs), key=repr)]
 
 
-def _ever_reachable(model: TeamModel, max_steps: int = 10_000) -> list[list[frozenset]]:
+def _ever_reachable(model: TeamModel, budget=None, max_steps: int = 10_000) -> list[list[frozenset]]:
     """Per agent, the cells reachable within ``k`` steps for ``k = 0, 1, ...`` until no set grows (neighbours
-    anywhere they can be by then, as in :func:`~mitlplan.team.synthesis.reachable_cells`)."""
+    anywhere they can be by then, as in :func:`~mitlplan.team.synthesis.reachable_cells`); ``budget`` is checked
+    for its time."""
     reach = [[frozenset({model.initial[i]})] for i in range(model.n_agents)]
     for k in range(max_steps):
         grown = False
         for i in range(model.n_agents):
             specs = tuple(reach[j][k] for j in model.neighbors[i])
-            cells = reach[i][k] | post_of_cells(model, i, reach[i][k], specs)
+            cells = reach[i][k] | post_of_cells(model, i, reach[i][k], specs, budget=budget)
             grown |= len(cells) > len(reach[i][k])
             reach[i].append(cells)
         if not grown:
@@ -63,7 +65,7 @@ def _positive_atoms(phi: ast.Formula) -> list[str]:
     return sorted(name for name, count in occurrences.items() if count > 0)
 
 
-def explain_infeasible(problem: Problem) -> str:
+def explain_infeasible(problem: Problem, *, timeout: float | None = None) -> str:
     """Which agents cannot meet their specification even alone, and when their goal cells first become reachable.
 
     Each agent is searched alone in its abstraction with its neighbours anywhere in their reachable cells (the
@@ -72,17 +74,43 @@ def explain_infeasible(problem: Problem) -> str:
     Both use ``Post_i`` united exactly over the neighbours' cells where that is cheap
     (``team_model(exact_neighbour_sums=True)``), not the synthesis model's looser box bound: with the box, an
     agent that cannot reach its goal could be said to meet its formula alone.
+
+    Parameters
+    ----------
+    problem : Problem
+        The problem found infeasible.
+    timeout : float, optional
+        Seconds for the whole explanation (default: none). When they run out, the agents not checked yet are
+        listed as such, and the message says that the time ran out.
+
+    Returns
+    -------
+    str
+        A first line ``infeasible: ...``, then one line per finding.
     """
     from ..automata.alternating import FormulaAutomaton
     from ..wts.search import Budget, search_accepting_run, tick_scale
     from .synthesis import plan_agent
 
     finite = problem.horizon is not None
-    model = problem.team_model(exact_neighbour_sums=True)
-    if finite:
-        steps = reachable_cells(model, problem.horizon)
-    else:
-        steps = _ever_reachable(model)
+    head = ("infeasible: no consistent joint run satisfies every formula." if finite else
+            "infeasible: no jointly consistent infinite run satisfies every formula (the centralized product was "
+            "exhausted).")  # fmt: skip
+    clock = Budget(None, timeout)
+
+    def reach(model, budget):
+        return reachable_cells(model, problem.horizon, budget=budget) if finite else _ever_reachable(model, budget)
+
+    model, loose = problem.team_model(exact_neighbour_sums=True), False
+    try:  # exact unions of Post over the neighbours' cells, within half of the time
+        steps = reach(model, Budget(None, None if timeout is None else timeout / 2))
+    except SearchBudgetExceeded:  # the synthesis model's box bound: a superset, so "cannot" stays sound
+        model, loose = problem.team_model(), True
+        try:
+            steps = reach(model, clock)
+        except SearchBudgetExceeded:
+            return head + (f"\n(not explained: the {timeout:.3g} s for the explanation ran out computing reachable "
+                           "cells)")  # fmt: skip
     scale = tick_scale([a.formula for a in problem.agents], [model.dt])
     lines, alone_ok = [], 0
     if finite:  # agents left without a possible cell at some step (their first such step, earliest first)
@@ -96,25 +124,33 @@ def explain_infeasible(problem: Problem) -> str:
                    "workspace, e.g. when N_i dt > 1 overshoots)")  # fmt: skip
             lines.append(f"agent {name}: has no possible cell at {at}: {why}; so no joint run has "
                          f"{problem.horizon} steps")  # fmt: skip
+    out_of_time = []
     for i, a in enumerate(problem.agents):
+        left = None if timeout is None else timeout - (time.perf_counter() - clock.start)
+        left = None if left is None else left / (len(problem.agents) - i)  # an equal share of the time left
         try:
-            if finite:
+            if left is not None and left <= 0:
+                alone = "unchecked"
+                out_of_time.append(a.name)
+            elif finite:
                 automaton = FormulaAutomaton(a.formula, scale=scale)
                 alone = bool(plan_agent(model, i, automaton, horizon=problem.horizon, reach=steps,
-                                        budget=Budget(_EXPLAIN_STATES, None)))  # fmt: skip
+                                        budget=Budget(_EXPLAIN_STATES, left)))  # fmt: skip
             else:
                 places = [agent[-1] for agent in steps]
                 alone = search_accepting_run(_AgentAlone(model, i, places), a.formula, durations=[model.dt],
-                                             max_states=_EXPLAIN_STATES).run is not None  # fmt: skip
+                                             max_states=_EXPLAIN_STATES, timeout=left).run is not None  # fmt: skip
         except SearchBudgetExceeded:
             alone = None
-        if alone is None:
-            lines.append(f"agent {a.name}: undecided within {_EXPLAIN_STATES} product states whether it can meet "
-                         f"{a.formula} alone")  # fmt: skip
+        if alone == "unchecked":
+            pass
+        elif alone is None:
+            within = f"{_EXPLAIN_STATES} product states" + ("" if left is None else f" and {left:.3g} s")
+            lines.append(f"agent {a.name}: undecided within {within} whether it can meet {a.formula} alone")
         elif alone:
             alone_ok += 1
-            lines.append(f"agent {a.name}: can meet {a.formula} alone (its neighbours anywhere in their reachable "
-                         "cells)")  # fmt: skip
+            lines.append(f"agent {a.name}: {'may' if loose else 'can'} meet {a.formula} alone (its neighbours anywhere"
+                         f" in their reachable cells{', bounded by boxes' if loose else ''})")  # fmt: skip
         else:
             lines.append(f"agent {a.name}: cannot meet {a.formula} even alone, wherever its neighbours are")
         for atom in _positive_atoms(a.formula):
@@ -125,9 +161,12 @@ def explain_infeasible(problem: Problem) -> str:
             else:
                 when = f"first at {format_fraction(first * problem.dt)} at the earliest"
             lines.append(f"agent {a.name}: cells offering {atom!r} are reachable {when} (formula {a.formula})")
-    head = ("infeasible: no consistent joint run satisfies every formula." if finite else
-            "infeasible: no jointly consistent infinite run satisfies every formula (the centralized product was "
-            "exhausted).")  # fmt: skip
-    if alone_ok == len(problem.agents):
+    if out_of_time:
+        lines.append(f"(the {timeout:.3g} s for the explanation ran out: whether {', '.join(out_of_time)} can meet "
+                     "their formulas alone was not checked)")  # fmt: skip
+    if loose:
+        lines.append("(the exact reachable cells took too long: these use boxes around the neighbours' cells, a "
+                     "superset, so only 'cannot' and the reachable times are certain)")  # fmt: skip
+    if alone_ok == len(problem.agents) and not loose:
         head += " Each agent can meet its formula alone: the conflict is between their runs."
     return head + "\n" + "\n".join(lines)

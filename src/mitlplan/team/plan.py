@@ -614,13 +614,16 @@ def synthesize(
                                       max_states=max_states, timeout=timeout, runs_per_agent=runs_per_agent,
                                       max_combinations=max_combinations, progress=progress,
                                       integer_program=milp)  # fmt: skip
-    except SearchBudgetExceeded as exc:
-        stats = {**exc.stats, "stage_seconds": seconds}
+    except SearchBudgetExceeded as exc:  # its stats keep the stages and attempts made before the budget ran out
+        stats = {**exc.stats, "stage_seconds": {**seconds, **exc.stats.get("stage_seconds", {})}}
+        if strategy == "milp":
+            stats["attempts"] = [{"strategy": "milp", "found": False, "stopped": str(exc)}]
         return TeamPlan("budget_exhausted", "none", problem, stats=stats, message=str(exc))
     stats = dict(outcome.stats)
     stats["stage_seconds"] = {**seconds, **stats.get("stage_seconds", {})}
     if outcome.run is None:
-        message = explain_infeasible(problem)
+        left = None if timeout is None else max(0.0, timeout - (time.perf_counter() - t0))
+        message = explain_infeasible(problem, timeout=left)
         return TeamPlan("infeasible", outcome.method, problem, stats=stats, message=message)
     return verify_run(problem, outcome.run, method=outcome.method, stats=stats, model=model,
                       simulate_method=simulate_method, realisation=realisation, progress=progress)  # fmt: skip

@@ -836,7 +836,12 @@ def synthesize_team(
 
     def run_stage(name, func, **kwargs):
         t0 = time.perf_counter()
-        outcome = func(model, automata, budget=budget, **shared, **kwargs)
+        try:
+            outcome = func(model, automata, budget=budget, **shared, **kwargs)
+        except SearchBudgetExceeded as exc:  # the stage that ran out is an attempt too
+            stages[name] = round(time.perf_counter() - t0, 6)
+            attempts.append({"strategy": name, "found": False, "stopped": str(exc)})
+            raise
         stages[name] = round(time.perf_counter() - t0, 6)
         attempts.append({"strategy": name, "found": outcome.run is not None, **outcome.stats})
         found = "a joint run" if outcome.run is not None else (
@@ -845,43 +850,48 @@ def synthesize_team(
         return outcome
 
     shared: dict = {}
-    if horizon is not None:
-        t0 = time.perf_counter()
-        shared["reach"] = reachable_cells(model, horizon, budget=budget)
-        stages["reachable cells"] = round(time.perf_counter() - t0, 6)
-        log.info("reachable cells over %d steps: %s per agent", horizon, [len(frozenset().union(*r))
-                                                                       for r in shared["reach"]])  # fmt: skip
-    outcome = None
-    if horizon is not None and strategy in ("auto", "best_response"):
-        outcome = run_stage("best_response", best_response, horizon=horizon)
-    if horizon is not None and (strategy == "prioritized" or (strategy == "auto" and outcome.run is None
-                                                             and not outcome.proven_infeasible)):  # fmt: skip
-        outcome = run_stage("prioritized", prioritized, horizon=horizon)
-    elif horizon is not None and strategy == "paper":
-        outcome = run_stage("paper", paper_steps, horizon=horizon, runs_per_agent=runs_per_agent,
-                            max_combinations=max_combinations)  # fmt: skip
-    if (strategy == "auto" and horizon is not None and integer_program is not None and outcome.run is None
-            and not outcome.proven_infeasible):  # fmt: skip
-        t0 = time.perf_counter()
-        # half of the time left at most (the product search still gets the rest), and _AUTO_MILP_SECONDS: on small
-        # problems with many transitions on the boundary of Post's balls the program is solved many times, where
-        # the product search answers in a fraction of a second
-        left = _AUTO_MILP_SECONDS
-        if budget.timeout is not None:
-            left = min(left, (budget.timeout - (t0 - budget.start)) / 2)
-        try:
-            found = integer_program(left)
-            attempt = {"strategy": "milp", "found": found.run is not None,
-                       "proven_infeasible": found.proven_infeasible, **found.stats}  # fmt: skip
-        except SearchBudgetExceeded as exc:
-            found, attempt = None, {"strategy": "milp", "found": False, "stopped": str(exc), **exc.stats}
-        stages["milp"] = round(time.perf_counter() - t0, 6)
-        attempts.append(attempt)
-        log.info("stage milp: %s in %.3f s", "a joint run" if found and found.run else "no joint run", stages["milp"])
-        if found is not None and found.run is not None:
-            outcome = found
-    if outcome is None or (outcome.run is None and not outcome.proven_infeasible):
-        outcome = run_stage("centralized", centralized, horizon=horizon)
+    try:
+        if horizon is not None:
+            t0 = time.perf_counter()
+            shared["reach"] = reachable_cells(model, horizon, budget=budget)
+            stages["reachable cells"] = round(time.perf_counter() - t0, 6)
+            log.info("reachable cells over %d steps: %s per agent", horizon, [len(frozenset().union(*r))
+                                                                           for r in shared["reach"]])  # fmt: skip
+        outcome = None
+        if horizon is not None and strategy in ("auto", "best_response"):
+            outcome = run_stage("best_response", best_response, horizon=horizon)
+        if horizon is not None and (strategy == "prioritized" or (strategy == "auto" and outcome.run is None
+                                                                 and not outcome.proven_infeasible)):  # fmt: skip
+            outcome = run_stage("prioritized", prioritized, horizon=horizon)
+        elif horizon is not None and strategy == "paper":
+            outcome = run_stage("paper", paper_steps, horizon=horizon, runs_per_agent=runs_per_agent,
+                                max_combinations=max_combinations)  # fmt: skip
+        if (strategy == "auto" and horizon is not None and integer_program is not None and outcome.run is None
+                and not outcome.proven_infeasible):  # fmt: skip
+            t0 = time.perf_counter()
+            # half of the time left at most (the product search still gets the rest), and _AUTO_MILP_SECONDS: on small
+            # problems with many transitions on the boundary of Post's balls the program is solved many times, where
+            # the product search answers in a fraction of a second
+            left = _AUTO_MILP_SECONDS
+            if budget.timeout is not None:
+                left = min(left, (budget.timeout - (t0 - budget.start)) / 2)
+            try:
+                found = integer_program(left)
+                attempt = {"strategy": "milp", "found": found.run is not None,
+                           "proven_infeasible": found.proven_infeasible, **found.stats}  # fmt: skip
+            except SearchBudgetExceeded as exc:
+                found, attempt = None, {"strategy": "milp", "found": False, "stopped": str(exc), **exc.stats}
+            stages["milp"] = round(time.perf_counter() - t0, 6)
+            attempts.append(attempt)
+            log.info("stage milp: %s in %.3f s", "a joint run" if found and found.run else "no joint run",
+                     stages["milp"])  # fmt: skip
+            if found is not None and found.run is not None:
+                outcome = found
+        if outcome is None or (outcome.run is None and not outcome.proven_infeasible):
+            outcome = run_stage("centralized", centralized, horizon=horizon)
+    except SearchBudgetExceeded as exc:  # keep what was tried before the budget ran out
+        exc.stats = {**exc.stats, "stage_seconds": stages, "attempts": attempts, "scale": scale}
+        raise
     outcome.stats = {**budget.stats(), "stage_seconds": stages, "attempts": attempts, "scale": scale}
     return outcome
 
