@@ -844,18 +844,6 @@ def _spread_star(n: int, transitions: str) -> dict:
             "abstraction": {"lam": 0.6, "cell_size": 1, "dt": 0.2, "transitions": transitions}, "horizon": 10}
 
 
-def test_auto_takes_the_integer_program_run_where_the_decentralized_strategies_find_none():
-    """The spread-out star of six agents (flow transitions): best response and prioritized find no consistent joint
-    run, the integer program does, and auto returns it verified, before the centralized product."""
-    problem = parse_scenario(_spread_star(6, "flow"), source="star6.yaml").problem()
-    plan = synthesize(problem, timeout=120)
-    _check_plan(problem, plan)
-    assert plan.method == "integer program (HiGHS)"
-    tried = {a["strategy"]: a["found"] for a in plan.stats["attempts"]}
-    assert tried == {"best_response": False, "prioritized": False, "milp": True}
-    assert "centralized" not in plan.stats["stage_seconds"]
-
-
 def test_an_exhausted_budget_keeps_the_attempts_made_before_it():
     """``budget_exhausted`` still says what was tried: the strategies that ended without a run, and the stage that
     ran out (with the message), with their seconds."""

@@ -319,8 +319,8 @@ def build_parser() -> argparse.ArgumentParser:
     p.add_argument("scenario")
     p.add_argument("--out", default=None, help="folder for plan.json, trajectories.csv and figures")
     p.add_argument("--figures", action="store_true", help="also write PNG and SVG figures and report.html")
-    p.add_argument("--strategy", choices=["auto", "paper", "best_response", "prioritized", "centralized", "milp"],
-                   default=None)  # fmt: skip
+    p.add_argument("--strategy", default=None,
+                   choices=["auto", "paper", "best_response", "repair", "prioritized", "centralized", "milp"])
     p.add_argument("--max-states", type=int, default=None)
     p.add_argument("--timeout", type=float, default=None, help="seconds")
     p.add_argument("--transitions", choices=["paper", "flow"], default=None,

@@ -180,7 +180,7 @@ class SynthesisSpec(_Strict):
     {'strategy': 'auto', 'max_states': 2000000, 'timeout': None, 'runs_per_agent': 20, 'max_combinations': 2000, \
 'realisation': 'auto'}
     """
-    strategy: Literal["auto", "paper", "best_response", "prioritized", "centralized", "milp"] = "auto"
+    strategy: Literal["auto", "paper", "best_response", "repair", "prioritized", "centralized", "milp"] = "auto"
     max_states: Count | None = Field(default=2_000_000, gt=0)
     timeout: Real | None = Field(default=None, gt=0, allow_inf_nan=False)
     runs_per_agent: Count = Field(default=20, gt=0)

@@ -35,6 +35,7 @@ from ..logic.words import TimedWord
 from ..wts.budget import check_budget
 from .explain import explain_infeasible
 from .integer import integer_program_synthesis, unsupported
+from .repair import post_geometry
 from .result import AgentReport, TeamPlan, _number, met_time  # noqa: F401 - re-exported
 from .synthesis import (
     STRATEGIES,
@@ -500,7 +501,8 @@ class Problem:
                 found = label_cache[(i, cell)] = abstractions[i].label(cell)
             return found
 
-        return TeamModel(self.names, neighbors, self.start_cells(), self.dt, post, label, post_union, post_each)
+        return TeamModel(self.names, neighbors, self.start_cells(), self.dt, post, label, post_union, post_each,
+                         post_geometry(self))  # fmt: skip
 
 
 def _sampled_word(problem: Problem, i: int, cells: Sequence[int], loop_start: int | None) -> TimedWord:
@@ -532,9 +534,10 @@ def synthesize(
     problem : Problem
         The problem.
     strategy : str, optional
-        ``"auto"`` (default: best response, then prioritized, then ``milp`` where it applies, then centralized),
-        ``"paper"``, ``"best_response"``, ``"prioritized"``, ``"centralized"`` or ``"milp"`` (finite horizons on a
-        2-D grid of whole cells, tasks ``F_I a``, ``G_I a``, ``G_I !a``: an integer program,
+        ``"auto"`` (default: best response, then repair, then prioritized, then ``milp`` where it applies, then
+        centralized), ``"paper"``, ``"best_response"``, ``"repair"`` (consistency repair by weighted local search:
+        :mod:`mitlplan.team.repair`), ``"prioritized"``, ``"centralized"`` or ``"milp"`` (finite horizons on a 2-D
+        grid of whole cells, tasks ``F_I a``, ``G_I a``, ``G_I !a``: an integer program,
         :mod:`mitlplan.team.integer`).
     max_states : int or None, optional
         State budget of the searches (``milp`` has none but ``timeout``).

@@ -17,10 +17,15 @@ Strategies (every one ends with the exact consistency check; ``auto`` is the def
   fixed (exactly) and the over-approximated reachable cells of the others, with the constraint that every fixed
   neighbour's transitions stay valid; then conflicts are repaired by re-planning one agent at a time against all
   the others; on failure, step 4.
+* ``repair`` -- beyond the paper: from the drift run (every agent where its neighbours' coupling takes it), every
+  agent in turn takes its accepting run that violates the fewest and least transitions of its own and of its
+  neighbours, with the weights of violations that persist raised at local minima (:mod:`mitlplan.team.repair`);
+  on failure, step 4.
 * ``centralized`` -- step 4: the product ``T_p ⊗ A_p`` explored on the fly (A* with operator decomposition for
   finite horizons, batched in numpy: :mod:`mitlplan.team.batched`); complete, so exhausting it proves the problem
   infeasible.
-* ``auto`` -- ``best_response``, then ``prioritized``, then ``centralized``.
+* ``auto`` -- ``best_response``, then ``repair``, then ``prioritized``, then (through
+  :func:`mitlplan.team.plan.synthesize`) ``milp`` where it applies, then ``centralized``.
 
 Each agent's individual WTS uses an over-approximation of ``Post_i`` where a neighbour's cell is unknown: the model's
 ``post`` accepts, for each neighbour, either a cell or a set of possible cells.
@@ -81,6 +86,9 @@ class TeamModel:
     post_each : callable, optional
         ``post_each(i, cells, specs)``: the list ``[post(i, cell, specs) for cell in cells]``, computed at once
         (used for the centralized search's estimates; default: the single calls).
+    geometry : PostGeometry, optional
+        The geometry of ``Post_i`` (:class:`mitlplan.team.repair.PostGeometry`: ball centres, cell boxes), read by
+        strategy ``repair``; None for a model without geometry.
 
     Examples
     --------
@@ -101,6 +109,7 @@ class TeamModel:
     label: Callable[[int, Cell], frozenset]
     post_union: Callable[[int, frozenset, tuple], frozenset] | None = None  # the union of post over many cells
     post_each: Callable[[int, Sequence, tuple], list] | None = None  # post of each of many cells
+    geometry: object | None = None  # a mitlplan.team.repair.PostGeometry
 
     @property
     def n_agents(self) -> int:
@@ -747,7 +756,7 @@ def prioritized(model, automata, *, horizon, budget, orders=None, max_rounds=Non
     return SynthesisOutcome(None, "prioritized planning with conflict repair", stats=stats)
 
 
-STRATEGIES = ("auto", "paper", "prioritized", "best_response", "centralized", "milp")
+STRATEGIES = ("auto", "paper", "prioritized", "best_response", "repair", "centralized", "milp")
 _AUTO_MILP_SECONDS = 10.0  # most seconds auto gives the integer program (it has no state budget to stop it)
 
 
@@ -777,9 +786,10 @@ def synthesize_team(
     horizon : int or None
         Steps of a finite plan, or None for lassos.
     strategy : str, optional
-        ``"auto"`` (default: best response, then prioritized, then ``integer_program`` when given, then
-        centralized), ``"paper"``, ``"best_response"``, ``"prioritized"`` or ``"centralized"`` (``"milp"`` needs
-        the problem's geometry: :func:`mitlplan.team.plan.synthesize`).
+        ``"auto"`` (default: best response, then repair with half of the time left, then prioritized, then
+        ``integer_program`` when given, then centralized), ``"paper"``, ``"best_response"``, ``"repair"``,
+        ``"prioritized"`` or ``"centralized"`` (``"milp"`` needs the problem's geometry:
+        :func:`mitlplan.team.plan.synthesize`).
     max_states : int or None, optional
         State budget.
     timeout : float or None, optional
@@ -860,6 +870,12 @@ def synthesize_team(
         outcome = None
         if horizon is not None and strategy in ("auto", "best_response"):
             outcome = run_stage("best_response", best_response, horizon=horizon)
+        if horizon is not None and (strategy == "repair" or (strategy == "auto" and outcome.run is None
+                                                            and not outcome.proven_infeasible)):  # fmt: skip
+            seconds = None  # under auto, half of the time left (prioritized, milp and step 4 get the rest)
+            if strategy == "auto" and budget.timeout is not None:
+                seconds = (budget.timeout - (time.perf_counter() - budget.start)) / 2
+            outcome = run_stage("repair", repair, horizon=horizon, seconds=seconds)
         if horizon is not None and (strategy == "prioritized" or (strategy == "auto" and outcome.run is None
                                                                  and not outcome.proven_infeasible)):  # fmt: skip
             outcome = run_stage("prioritized", prioritized, horizon=horizon)
@@ -900,3 +916,4 @@ def synthesize_team(
 # the names above
 from .centralized import _JointProduct, centralized  # noqa: E402, F401
 from .groups import best_response, joint_response  # noqa: E402, F401 - re-exported
+from .repair import repair  # noqa: E402

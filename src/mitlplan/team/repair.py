@@ -1,0 +1,351 @@
+"""Beyond the paper: consistency repair by weighted local search (a distributed breakout).
+
+Def. consistent_runs asks that every agent's every transition lie in ``Post_i`` of the cells its neighbours actually
+occupy. Strategy ``repair`` (:func:`repair`) searches for such a joint run by letting the agents re-plan in turn,
+each one exactly against its neighbours' current runs, with its formula a hard constraint and consistency a cost:
+
+1. Start from the *drift run*: at every step each agent moves to the cell of ``Post_i``'s ball centre for its
+   neighbours' actual cells (where it goes with no input; :meth:`PostGeometry.drift`). It is consistent by
+   construction but ignores the formulas. Without geometry (a bare :class:`~mitlplan.team.synthesis.TeamModel`),
+   start from the individual runs of step 1.
+2. A round re-plans every agent ``a`` once: its cheapest accepting run in the product of its cells, the steps
+   ``0..H`` and its formula's automaton (exact, layer by layer), where a move may leave ``Post_a`` for a cell next
+   to it (:meth:`PostGeometry.near`) and stays within ``_REACH`` cell sides of ``a``'s current run on every axis.
+   Cost, compared lexicographically: (1) the weighted penalty of the transitions ``a`` takes part in -- its own,
+   and each neighbour's at every step (a neighbour's ``Post`` depends on ``a``'s cell); (2) the task cost of
+   :mod:`mitlplan.team.synthesis`; (3) the steps off ``a``'s current run. A transition outside ``Post_i`` costs
+   ``w (c + miss)``: ``miss`` is how far (in cell sides) the target cell's box lies outside the ball, ``c =
+   _VIOLATION`` and ``w`` its weight. When the window holds no accepting run, ``a`` keeps its current run (which
+   may not meet its formula yet) and waits for its neighbours to move.
+3. A round in which no run changes is a local minimum: the weight of every violated transition grows by one
+   (the *breakout* of Morris, AAAI 1993; distributed by Yokoo and Hirayama, ICMAS 1996), so that the agents
+   involved give way in later rounds, and each waiting agent's window doubles; past ``_WIDEST`` sides the agent
+   takes its best response (exact moves only), else its individual run of step 1.
+4. The first joint run without a violation (checked exactly: :func:`~mitlplan.team.synthesis.consistency_violations`)
+   in which every agent's run is accepting is returned; after ``max_rounds`` rounds or ``seconds`` seconds the
+   strategy reports no plan (not a proof of infeasibility). An agent without an individual run proves the problem
+   infeasible, as in best response.
+
+Each agent's re-plan reads only its neighbours' runs and their neighbours' cells (to evaluate their ``Post``):
+the computation is local to a neighbourhood, as in the paper's decentralized steps.
+"""
+
+from __future__ import annotations
+
+import math
+import time
+from dataclasses import dataclass
+from fractions import Fraction  # noqa: F401 - used by the doctests
+from functools import lru_cache
+from typing import TYPE_CHECKING
+
+import numpy as np
+
+from ..abstraction.transitions import transition_coefficients
+from ..automata.alternating import FormulaAutomaton
+from ..wts.search import Budget
+from .synthesis import SynthesisOutcome, TeamModel, _joint, _sorted_cells, consistency_violations, plan_agent
+
+if TYPE_CHECKING:
+    from .plan import Problem
+
+_VIOLATION = 0.1  # the penalty of a violated transition beyond its miss distance (in cell sides)
+_REACH = 3  # a re-planned run stays within this many cell sides of the agent's current run, per axis
+_MAX_ROUNDS = 100
+_WIDEST = 48  # ... doubled at each local minimum while it has no accepting run in it, up to this many sides
+
+
+@dataclass(frozen=True)
+class PostGeometry:
+    """The geometry of ``Post_i`` that :func:`repair` reads (built by :func:`post_geometry`).
+
+    Attributes
+    ----------
+    centres : tuple of tuple of float
+        Cell centres.
+    lower, upper : tuple of tuple of float
+        Each cell's grid box (a cut cell's box contains it).
+    side : float
+        The largest grid box side.
+    coefficients : callable
+        ``coefficients(n_neighbours) -> (a, b, radius)``: ``Post_i``'s ball is centred at
+        ``a x_cell + b sum_j x_j`` (:func:`~mitlplan.abstraction.transitions.transition_coefficients`).
+    find_cell : callable
+        ``find_cell(point) -> cell or None``.
+    cells_in_ball : callable
+        ``cells_in_ball(centre, radius) -> frozenset``.
+    adjacent : callable
+        ``adjacent(cell) -> frozenset``: the cells sharing a side or a corner with it.
+    """
+
+    centres: tuple
+    lower: tuple
+    upper: tuple
+    side: float
+    coefficients: object
+    find_cell: object
+    cells_in_ball: object
+    adjacent: object
+
+    def centre_of_post(self, cell, specs: tuple) -> tuple[tuple[float, ...], float]:
+        """``Post_i``'s ball for neighbours in the cells ``specs``: ``(centre, radius)``."""
+        a, b, radius = self.coefficients(len(specs))
+        xs = self.centres
+        centre = tuple(a * x + b * sum(xs[j][d] for j in specs) for d, x in enumerate(xs[cell]))
+        return centre, radius
+
+    def drift(self, cell, specs: tuple):
+        """The cell of ``Post_i``'s ball centre (where the agent goes with no input), or None outside."""
+        return self.find_cell(self.centre_of_post(cell, specs)[0])
+
+    def miss(self, cell, specs: tuple, target) -> float:
+        """How far ``target``'s box lies outside ``Post_i``'s ball, in grid box sides (0 when it meets it)."""
+        centre, radius = self.centre_of_post(cell, specs)
+        gap = math.hypot(*(max(lo - c, c - hi, 0.0) for c, lo, hi in zip(centre, self.lower[target],
+                                                                         self.upper[target], strict=True)))
+        return max(0.0, gap - radius) / self.side
+
+    def near(self, cells: frozenset) -> frozenset:
+        """``cells`` and the cells next to them (sharing a side or a corner): the moves a re-plan considers from
+        ``Post_i``."""
+        return frozenset().union(cells, *map(self.adjacent, cells))
+
+    def around(self, cell, sides: float) -> frozenset:
+        """The cells whose centres differ from ``cell``'s by at most ``sides`` grid box sides on every axis."""
+        here = self.centres[cell]
+        reach = sides * self.side + 1e-9
+        return frozenset(c for c in self.cells_in_ball(here, reach * math.sqrt(len(here)) + self.side)
+                         if all(abs(x - y) <= reach for x, y in zip(self.centres[c], here, strict=True)))
+
+
+def post_geometry(problem: Problem) -> PostGeometry:
+    """The :class:`PostGeometry` of a problem's abstraction (its decomposition, ``lam``, ``v_max``, ``dt``).
+
+    Parameters
+    ----------
+    problem : Problem
+        The problem.
+
+    Returns
+    -------
+    PostGeometry
+        Its geometry.
+
+    Examples
+    --------
+    >>> from mitlplan.abstraction import Region, decompose
+    >>> from mitlplan.dynamics import CoupledSystem
+    >>> from mitlplan.team.plan import Problem
+    >>> dec = decompose([(0, 4), (0, 1)], [Region([(3, 4), (0, 1)], "goal")], cell_size=1)
+    >>> problem = Problem.build(CoupledSystem(2, [(0, 1)], v_max=10), dec, starts=[(0.5, 0.5), (3.5, 0.5)],
+    ...                         services=[{"goal"}, {"goal"}], formulas=["F[0,0.3] goal", "G[0,0.3] goal"],
+    ...                         lam=0.5, dt="0.1", horizon=3)
+    >>> g = post_geometry(problem)
+    >>> g.drift(0, (3,)), round(g.miss(0, (3,), 3), 3), sorted(g.near(frozenset({0, 1})))
+    (0, 1.7, [0, 1, 2])
+    """
+    dec = problem.decomposition
+    index = np.stack(np.unravel_index(np.asarray(dec.cell_box), dec.shape), axis=1)
+    lower = np.asarray(dec.lo, dtype=float) + index * np.asarray(dec.h, dtype=float)
+    cache: dict[int, tuple[float, float, float]] = {}
+
+    def coefficients(n: int) -> tuple[float, float, float]:
+        found = cache.get(n)
+        if found is None:
+            a, b = transition_coefficients(n, problem.dt, problem.transitions)
+            found = cache[n] = (a, b, problem.lam * problem.system.v_max * b)
+        return found
+
+    upper = lower + np.asarray(dec.h, dtype=float)
+    rows = lambda array: tuple(tuple(map(float, row)) for row in array)  # noqa: E731 - plain floats are faster here
+    return PostGeometry(rows(dec.centres), rows(lower), rows(upper), float(max(dec.h)), coefficients, dec.find_cell,
+                        dec.cells_in_ball, lru_cache(maxsize=1 << 16)(dec.neighbors))  # fmt: skip
+
+
+class _Penalties:
+    """The weighted penalty of each (agent, step) transition of the current joint run."""
+
+    def __init__(self, model: TeamModel, horizon: int) -> None:
+        self.model, self.horizon = model, horizon
+        self.weight = [[1.0] * horizon for _ in range(model.n_agents)]
+
+    def of(self, i: int, k: int, cells_k, target, *, weighted: bool = True) -> float:
+        """Agent ``i``'s move to ``target`` at step ``k`` with the agents in ``cells_k``: 0 when it is in
+        ``Post_i``, else ``w (c + miss)``."""
+        model = self.model
+        specs = tuple(cells_k[j] for j in model.neighbors[i])
+        if target in model.post(i, cells_k[i], specs):
+            return 0.0
+        geometry = model.geometry
+        miss = 0.0 if geometry is None else geometry.miss(cells_k[i], specs, target)
+        return (_VIOLATION + miss) * (self.weight[i][k] if weighted else 1.0)
+
+
+def _drift_runs(model: TeamModel, horizon: int) -> dict[int, tuple]:
+    """Every agent moving to the cell of its ``Post_i``'s ball centre at every step (staying where that is outside)."""
+    geometry = model.geometry
+    cells = [tuple(model.initial)]
+    for _ in range(horizon):
+        now = cells[-1]
+        nxt = []
+        for i in range(model.n_agents):
+            found = geometry.drift(now[i], tuple(now[j] for j in model.neighbors[i]))
+            nxt.append(now[i] if found is None else found)
+        cells.append(tuple(nxt))
+    return {i: tuple(step[i] for step in cells) for i in range(model.n_agents)}
+
+
+def _replan(model: TeamModel, a: int, automaton: FormulaAutomaton, runs: dict[int, tuple], penalties: _Penalties,
+            reach: list, horizon: int, budget: Budget, *, sides: float = _REACH) -> tuple | None:  # fmt: skip
+    """Agent ``a``'s cheapest accepting run for the cost of the module docstring (step 2), or None."""
+    n, geometry = model.n_agents, model.geometry
+    delay = int(model.dt * automaton.scale)
+    current = runs[a]
+    cells_at = [[runs[j][k] for j in range(n)] for k in range(horizon + 1)]
+    neighbours = model.neighbors[a]
+    node_weights: dict = {}
+
+    def node_weight(k: int, cell) -> float:  # the neighbours' moves out of step k with agent a at cell
+        if k >= horizon or not neighbours:
+            return 0.0
+        found = node_weights.get((k, cell))
+        if found is None:
+            here = list(cells_at[k])
+            here[a] = cell
+            found = node_weights[(k, cell)] = sum(penalties.of(j, k, here, runs[j][k + 1]) for j in neighbours)
+        return found
+
+    near_of = lru_cache(maxsize=None)(geometry.near) if geometry is not None else None
+    allowed = [None] * (horizon + 1)  # per step, the cells within ``sides`` of the current run (with geometry)
+    if geometry is not None:
+        allowed = [geometry.around(cell, sides) for cell in current]
+    start = model.initial[a]
+    layer = {(start, c): ((node_weight(0, start), 0, 0), None) for c in automaton.initial(model.label(a, start))}
+    layers = [layer]
+    for k in range(horizon):
+        budget.check_time()
+        budget.count_states(len(layer))
+        specs = tuple(cells_at[k][j] for j in neighbours)
+        wide = tuple(reach[j][k] for j in neighbours)
+        nxt: dict = {}
+        moves: dict = {}
+        for (cell, config), (cost, _) in layer.items():
+            targets = moves.get(cell)
+            if targets is None:
+                exact = model.post(a, cell, specs)
+                near = model.post(a, cell, wide) if geometry is None else near_of(exact)
+                here = list(cells_at[k])
+                here[a] = cell
+                candidates = exact | near if geometry is None else (exact | near) & allowed[k + 1]
+                targets = moves[cell] = [
+                    (t, penalties.of(a, k, here, t) + node_weight(k + 1, t), 0 if t == current[k + 1] else 1)
+                    for t in _sorted_cells(candidates)]  # fmt: skip
+            task = 0 if automaton.is_final(config) else 1
+            for target, penalty, off in targets:
+                for successor in automaton.successors(config, delay, model.label(a, target)):
+                    new = (cost[0] + penalty, cost[1] + task, cost[2] + off)
+                    key = (target, successor)
+                    old = nxt.get(key)
+                    if old is None or new < old[0]:
+                        nxt[key] = (new, (cell, config))
+        layers.append(nxt)
+        layer = nxt
+    finals = [(cost, key) for key, (cost, _) in layer.items() if automaton.is_final(key[1])]
+    if not finals:
+        return None
+    key = min(finals, key=lambda item: item[0])[1]
+    cells = []
+    for k in range(horizon, -1, -1):
+        cells.append(key[0])
+        key = layers[k][key][1]
+    return tuple(reversed(cells))
+
+
+def repair(model, automata, *, horizon, budget, reach=None, max_rounds=None, seconds=None) -> SynthesisOutcome:
+    """Beyond the paper: consistency repair by weighted local search (the module docstring).
+
+    Parameters
+    ----------
+    model : TeamModel
+        The model; with ``model.geometry`` (a :class:`PostGeometry`) the search starts from the drift run and
+        weighs violations by their distance.
+    automata : sequence of FormulaAutomaton
+        One per agent.
+    horizon : int
+        The number of steps.
+    budget : Budget
+        The search budget (each re-plan counts its layers' nodes as product states).
+    reach : list, optional
+        Precomputed :func:`~mitlplan.team.synthesis.reachable_cells`.
+    max_rounds : int, optional
+        Rounds of re-planning (default 100).
+    seconds : float, optional
+        Stop without a plan after this many seconds (``budget``'s limit still raises).
+
+    Returns
+    -------
+    SynthesisOutcome
+        The run when a round ends without violations; ``proven_infeasible`` when an agent has no individual run.
+
+    Examples
+    --------
+    >>> line = lambda i, c, specs: frozenset(x for x in (c - 1, c, c + 1) if 0 <= x <= 3)
+    >>> goal = lambda i, c: frozenset({"goal"}) if c == 3 else frozenset()
+    >>> model = TeamModel(("a", "b"), ((1,), (0,)), (0, 3), Fraction(1), line, goal)
+    >>> from mitlplan import parse_mitl
+    >>> automata = [FormulaAutomaton(parse_mitl(f), scale=1) for f in ("F[0,3] goal", "G goal")]
+    >>> outcome = repair(model, automata, horizon=3, budget=Budget(None, None))
+    >>> outcome.run.cells, outcome.stats["rounds"]
+    (((0, 3), (1, 3), (2, 3), (3, 3)), 1)
+    """
+    from .synthesis import reachable_cells
+
+    t0 = time.perf_counter()
+    n = model.n_agents
+    reach = reach if reach is not None else reachable_cells(model, horizon, budget=budget)
+    max_rounds = _MAX_ROUNDS if max_rounds is None else max_rounds
+    alone = {}
+    for a in range(n):
+        found = plan_agent(model, a, automata[a], horizon=horizon, reach=reach, budget=budget)
+        if not found:
+            return SynthesisOutcome(None, "consistency repair", proven_infeasible=True, stats={"rounds": 0})
+        alone[a] = found[0][1]
+    runs = _drift_runs(model, horizon) if model.geometry is not None else dict(alone)
+    penalties = _Penalties(model, horizon)
+    stats = {"rounds": 0, "replans": 0, "breakouts": 0, "fallbacks": 0}
+    waiting = [False] * n  # per agent: no accepting run in its window this round (it keeps its current run)
+    sides = [_REACH] * n  # per agent, its window's half width in cell sides
+    for _ in range(max_rounds):
+        if seconds is not None and time.perf_counter() - t0 > seconds:
+            break
+        stats["rounds"] += 1
+        changed = False
+        for a in range(n):
+            new = _replan(model, a, automata[a], runs, penalties, reach, horizon, budget, sides=sides[a])
+            stats["replans"] += 1
+            if new is None and sides[a] > _WIDEST:  # the widest window has none: the best response or step 1's run
+                stats["fallbacks"] += 1
+                others = {b: runs[b] for b in range(n) if b != a}
+                found = plan_agent(model, a, automata[a], horizon=horizon, fixed=others, reach=reach, budget=budget,
+                                   protect=False)  # fmt: skip
+                new = found[0][1] if found else alone[a]
+            if new is None:  # no accepting run in the window: keep the current run for now
+                waiting[a] = True
+                continue
+            waiting[a], sides[a] = False, _REACH
+            changed = changed or new != runs[a]
+            runs[a] = new
+        run = _joint([runs[a] for a in range(n)])
+        violations = consistency_violations(model, run)
+        stats["violations"] = len(violations)
+        if not violations and not any(waiting):
+            return SynthesisOutcome(run, "consistency repair", stats=stats)
+        if not changed:  # a local minimum: the transitions still violated weigh more from now on, and the agents
+            stats["breakouts"] += 1  # without an accepting run in their window look twice as far
+            for v in violations:
+                if v.step < horizon:
+                    penalties.weight[v.agent][v.step] += 1.0
+            for a in range(n):
+                if waiting[a]:
+                    sides[a] *= 2
+    return SynthesisOutcome(None, "consistency repair", stats=stats)
