@@ -12,14 +12,15 @@ coupling and positions, but every goal three cells up (the team moves as one). E
 2.5 around the hub, each goal further out, so the coupling pulls every leaf towards the hub.
 
 Decentralized runs found are verified afterwards (step 5, ``verify_run``, not timed): ``ok`` or ``ok*``. A second
-table (alone with ``--flow``) runs best response on the same instances with ``abstraction.transitions: flow``.
+table (alone with ``--flow``) runs best response and repair on the same instances with ``abstraction.transitions:
+flow``.
 
-Strategies per instance: ``paper`` (steps 1-3, falling back to the centralized product as the library does),
-``prioritized`` (likewise), ``centralized`` (on-the-fly A*, batched), ``milp`` (the integer program of
-``mitlplan.team.integer``) and ``explicit``: the whole reachable joint product
-``T_p x A_p`` is built breadth first, then searched backwards (the "explicit product first" baseline); it is
-skipped above ``--explicit-max`` states. At the end (or alone with ``--throughput``): the centralized search by
-itself, batched against node-by-node A*, with states per second.
+Strategies per instance: ``paper`` (steps 1-3), ``best_response``, ``repair`` (consistency repair by weighted local
+search, :mod:`mitlplan.team.repair`) and ``prioritized``, each the decentralized stage alone; ``centralized``
+(on-the-fly A*, batched), ``milp`` (the integer program of ``mitlplan.team.integer``) and ``explicit``: the whole
+reachable joint product ``T_p x A_p`` is built breadth first, then searched backwards (the "explicit product
+first" baseline); it is skipped above ``--explicit-max`` states. At the end (or alone with ``--throughput``): the
+centralized search by itself, batched against node-by-node A*, with states per second.
 """
 
 from __future__ import annotations
@@ -43,6 +44,7 @@ from mitlplan.logic.semantics import holds
 from mitlplan.logic.words import TimedWord
 from mitlplan.team.centralized import _JointProduct, centralized
 from mitlplan.team.plan import synthesize, verify_run
+from mitlplan.team.repair import repair
 from mitlplan.team.synthesis import best_response, paper_steps, prioritized
 from mitlplan.wts.search import Budget, tick_scale
 
@@ -116,25 +118,28 @@ def formation_fine(n: int) -> dict:
 
 
 def flow_family(instances, timeout: float, lam: float | None = None) -> None:
-    """Best response alone on the family with ``transitions: flow`` (the exact flow with neighbours frozen, instead
-    of the paper's ``x + dt f_i``), then step 5 (untimed) with ``realisation="auto"``."""
-    print(f"\n== the family with transitions 'flow'{'' if lam is None else f', lam {lam:g}'}: best response alone, "
-          f"timeout {timeout:g} s, then the joint run verified (step 5, untimed; law = transition law, opt = optimal "
-          "inputs)")  # fmt: skip
-    print(f"{'instance':<18} {'cells':>5} {'status':<5} {'seconds':>7} {'states':>8} {'by':<4} {'law max':>7} "
-          f"{'opt max':>7}")  # fmt: skip
+    """Best response and repair alone on the family with ``transitions: flow`` (the exact flow with neighbours
+    frozen, instead of the paper's ``x + dt f_i``), then step 5 (untimed) with ``realisation="auto"``."""
+    print(f"\n== the family with transitions 'flow'{'' if lam is None else f', lam {lam:g}'}: best response and "
+          f"repair alone, timeout {timeout:g} s, then the joint run verified (step 5, untimed; law = transition law, "
+          "opt = optimal inputs)")  # fmt: skip
+    head = f"{'status':<5} {'seconds':>7} {'states':>8} {'by':<4} {'law max':>7} {'opt max':>7}"
+    print(f"{'instance':<18} {'cells':>5} | best response: {head} | repair: {head}")
     for n, graph, g in instances:
         data = family(n, graph, g)
         data["abstraction"]["transitions"] = "flow"
         if lam is not None:
             data["abstraction"]["lam"] = lam
         problem = parse_scenario(data).problem()
-        r = run_decentralized(problem, "best_response", timeout)
-        by = {"transition law": "law", "optimal inputs": "opt"}.get(r.get("realised_by"), "-")
-        law = "-" if r.get("law_ratio") is None else f"{r['law_ratio']:.3f}"
-        opt = "-" if r.get("optimal_ratio") is None else f"{r['optimal_ratio']:.3f}"
-        print(f"{data['name']:<18} {problem.decomposition.n_cells:>5} {r['status']:<5} {r['seconds']:>7.2f} "
-              f"{r['states']:>8} {by:<4} {law:>7} {opt:>7}", flush=True)  # fmt: skip
+        cells = []
+        for which in ("best_response", "repair"):
+            r = run_decentralized(problem, which, timeout)
+            by = {"transition law": "law", "optimal inputs": "opt"}.get(r.get("realised_by"), "-")
+            law = "-" if r.get("law_ratio") is None else f"{r['law_ratio']:.3f}"
+            opt = "-" if r.get("optimal_ratio") is None else f"{r['optimal_ratio']:.3f}"
+            cells.append(f"{r['status']:<5} {r['seconds']:>7.2f} {r['states']:>8} {by:<4} {law:>7} {opt:>7}")
+        print(f"{data['name']:<18} {problem.decomposition.n_cells:>5} | best response: {cells[0]} | repair: "
+              f"{cells[1]}", flush=True)  # fmt: skip
 
 
 def fine_star(timeout: float) -> None:
@@ -312,14 +317,14 @@ def ratios_line(name: str, which: str, r: dict) -> str:
 
 
 def run_decentralized(problem, which: str, timeout: float) -> dict:
-    """``paper`` steps 1-3, ``best_response`` or ``prioritized`` alone (no centralized fallback), timed."""
+    """``paper`` steps 1-3, ``best_response``, ``repair`` or ``prioritized`` alone (no centralized fallback), timed."""
     t0 = time.perf_counter()
     model = problem.team_model()
     formulas = [a.formula for a in problem.agents]
     scale = tick_scale(formulas, [model.dt])
     automata = [FormulaAutomaton(phi, scale=scale) for phi in formulas]
     budget = Budget(2_000_000, timeout)
-    func = {"paper": paper_steps, "best_response": best_response, "prioritized": prioritized}[which]
+    func = {"paper": paper_steps, "best_response": best_response, "repair": repair, "prioritized": prioritized}[which]
     try:
         outcome = func(model, automata, horizon=problem.horizon, budget=budget)
     except SearchBudgetExceeded:
@@ -348,7 +353,7 @@ def machine() -> str:
 def paper_example(timeout: float) -> None:
     data = yaml.safe_load((ROOT / "examples" / "paper_acc2017.yaml").read_text(encoding="utf-8"))
     print("== paper example (examples/paper_acc2017.yaml): end-to-end seconds per strategy and stage")
-    for strategy in ("auto", "paper", "best_response", "prioritized", "centralized", "milp"):
+    for strategy in ("auto", "paper", "best_response", "repair", "prioritized", "centralized", "milp"):
         t0 = time.perf_counter()
         problem = parse_scenario(data).problem()
         r = run_strategy(problem, strategy, timeout)
@@ -424,13 +429,13 @@ def main() -> None:
     paper_example(args.timeout)
     print(
         "\n== family: seconds from the problem (abstraction is lazy, so it is inside the search), product states; "
-        f"timeout {args.timeout:g} s per run.\n   paper / best response / prioritized: the decentralized stage "
-        f"alone (no centralized fallback); centralized: synthesize(strategy='centralized') end to end, "
+        f"timeout {args.timeout:g} s per run.\n   paper / best response / repair / prioritized: the decentralized "
+        f"stage alone (no centralized fallback); centralized: synthesize(strategy='centralized') end to end, "
         f"N <= {args.central_max}; milp: synthesize(strategy='milp') end to end (the number: the program's "
         "variables); "
         f"explicit: N <= {args.explicit_n}"
     )
-    cols = ("paper (1-3)", "best response", "prioritized", "centralized", "milp", "explicit")
+    cols = ("paper (1-3)", "best response", "repair", "prioritized", "centralized", "milp", "explicit")
     print(f"{'instance':<14} {'cells':>5} " + " ".join(f"{c:>26}" for c in cols))
     unverified: list[str] = []
     optimal: list[str] = []  # verified only with the optimal inputs
@@ -438,7 +443,7 @@ def main() -> None:
         data = family(n, graph, g)
         problem = parse_scenario(data).problem()
         cells = []
-        for which in ("paper", "best_response", "prioritized"):
+        for which in ("paper", "best_response", "repair", "prioritized"):
             r = run_decentralized(problem, which, args.timeout)
             cells.append(f"{r['status']} {r['seconds']:6.2f}s {r['states']:>8}")
             if r["status"] == "ok*":
