@@ -802,7 +802,7 @@ def test_integer_program_cuts_keep_every_transition_of_post(problem, rnd):
     import numpy as np
 
     from mitlplan.abstraction.transitions import transition_coefficients
-    from mitlplan.team.integer import cut_lines
+    from mitlplan.team.integer import _GAP, cut_lines
 
     model, dec = problem.team_model(), problem.decomposition
     centres = dec.centres
@@ -817,6 +817,8 @@ def test_integer_program_cuts_keep_every_transition_of_post(problem, rnd):
             d = np.abs(centre - centres[target])
             for cuts in (2, 8, 64):
                 assert all(ux * d[0] + uy * d[1] <= bound for ux, uy, bound in cut_lines(cuts, dec.h, r))
+            gap = _GAP * min(dec.h)  # the program's axis cuts, tightened by the gap its exclusions keep
+            assert d[0] <= dec.h[0] / 2 + r - gap and d[1] <= dec.h[1] / 2 + r - gap
 
 
 def _spread_star(n: int, transitions: str) -> dict:

@@ -269,7 +269,9 @@ def _program(problem, model, cuts: int, excluded: dict[int, set] | None = None, 
                         p.add({**cf, below: reach}, -np.inf, value - gap - c0 + reach)  # D <= value - gap
                         p.add({**cf, above: -reach}, value + gap - c0 - reach, np.inf)  # D >= value + gap
                     p.add(dict.fromkeys(sides, 1), 1, np.inf)
-            for ux, uy, bound in cut_lines(cuts, (hx, hy), r):
+            for t, (ux, uy, bound) in enumerate(cut_lines(cuts, (hx, hy), r)):
+                if t in (0, cuts - 1):  # on a flat side Post needs |D| < h / 2 + r strictly: the axis cuts keep the
+                    bound = r + (hx if t == 0 else hy) / 2 - gap  # exclusions' gap, so those ties need no round
                 for sx in (1, -1):
                     for sy in (1, -1):
                         coeffs: dict[int, float] = {}

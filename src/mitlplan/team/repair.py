@@ -22,8 +22,9 @@ each one exactly against its neighbours' current runs, with its formula a hard c
    involved give way in later rounds, and each waiting agent's window doubles; past ``_WIDEST`` sides the agent
    takes its best response (exact moves only), else its individual run of step 1.
 4. The first joint run without a violation (checked exactly: :func:`~mitlplan.team.synthesis.consistency_violations`)
-   in which every agent's run is accepting is returned; after ``max_rounds`` rounds or ``seconds`` seconds the
-   strategy reports no plan (not a proof of infeasibility). An agent without an individual run proves the problem
+   in which every agent's run is accepting is returned; after ``max_rounds`` rounds, ``_STALL`` rounds in a row
+   without fewer violations than ever before, or ``seconds`` seconds, the strategy reports no plan (not a proof
+   of infeasibility). An agent without an individual run proves the problem
    infeasible, as in best response.
 
 Each agent's re-plan reads only its neighbours' runs and their neighbours' cells (to evaluate their ``Post``):
@@ -52,6 +53,7 @@ if TYPE_CHECKING:
 _VIOLATION = 0.1  # the penalty of a violated transition beyond its miss distance (in cell sides)
 _REACH = 3  # a re-planned run stays within this many cell sides of the agent's current run, per axis
 _MAX_ROUNDS = 100
+_STALL = 20  # ... and at most this many rounds in a row without fewer violations than ever before
 _WIDEST = 48  # ... doubled at each local minimum while it has no accepting run in it, up to this many sides
 
 
@@ -278,7 +280,8 @@ def repair(model, automata, *, horizon, budget, reach=None, max_rounds=None, sec
     reach : list, optional
         Precomputed :func:`~mitlplan.team.synthesis.reachable_cells`.
     max_rounds : int, optional
-        Rounds of re-planning (default 100).
+        Rounds of re-planning (default 100; the search also stops after 20 rounds in a row without fewer violations
+        than ever before).
     seconds : float, optional
         Stop without a plan after this many seconds (``budget``'s limit still raises).
 
@@ -315,6 +318,7 @@ def repair(model, automata, *, horizon, budget, reach=None, max_rounds=None, sec
     stats = {"rounds": 0, "replans": 0, "breakouts": 0, "fallbacks": 0}
     waiting = [False] * n  # per agent: no accepting run in its window this round (it keeps its current run)
     sides = [_REACH] * n  # per agent, its window's half width in cell sides
+    least = None  # (the fewest violations after a round so far, that round)
     for _ in range(max_rounds):
         if seconds is not None and time.perf_counter() - t0 > seconds:
             break
@@ -340,6 +344,11 @@ def repair(model, automata, *, horizon, budget, reach=None, max_rounds=None, sec
         stats["violations"] = len(violations)
         if not violations and not any(waiting):
             return SynthesisOutcome(run, "consistency repair", stats=stats)
+        if least is None or len(violations) < least[0]:
+            least = (len(violations), stats["rounds"])
+        elif stats["rounds"] - least[1] >= _STALL:  # no fewer violations for _STALL rounds: give up
+            stats["stalled"] = True
+            break
         if not changed:  # a local minimum: the transitions still violated weigh more from now on, and the agents
             stats["breakouts"] += 1  # without an accepting run in their window look twice as far
             for v in violations:
