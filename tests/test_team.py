@@ -821,6 +821,26 @@ def test_integer_program_cuts_keep_every_transition_of_post(problem, rnd):
             assert d[0] <= dec.h[0] / 2 + r - gap and d[1] <= dec.h[1] / 2 + r - gap
 
 
+def test_integer_program_answers_a_tie_heavy_problem_in_one_solve():
+    """With ``r = h/2`` many transitions lie exactly on a flat side of the rounded rectangle, which Post leaves out;
+    the axis cuts keep the exclusions' gap, so the program needs no exclusion round (a review example: 7 solves and
+    38 excluded values before) and agrees with the centralized product."""
+    from mitlplan.abstraction import Region, decompose
+    from mitlplan.dynamics import CoupledSystem
+    from mitlplan.team.plan import Problem
+
+    dec = decompose([(5, 7), (0, 3)], [Region([(6.5, 7), (1, 2.5)], {"p"}), Region([(5, 6), (1, 1.5)], {"p"})],
+                    cell_size=0.5)  # fmt: skip
+    problem = Problem.build(CoupledSystem(5, [(0, 1), (1, 2), (2, 3), (3, 4)], v_max=5), dec,
+                            starts=[(5.25, 1.25), (6.75, 0.75), (5.75, 2.75), (5.25, 2.75), (5.75, 1.75)],
+                            services=[{"p"}] * 5,
+                            formulas=["F[0.1,0.1] p", "G[0,0.5] !p & F[0.5,0.6] p", "F[0.4,0.5] p",
+                                      "G[0.4,0.4] !p & F[0,0.5] p", "F[0,0.4] p"], lam=0.5, dt="0.1", horizon=6)
+    plan = synthesize(problem, strategy="milp")
+    assert plan.status == "infeasible" and plan.stats["solves"] == 1 and plan.stats["excluded"] == 0
+    assert synthesize(problem, strategy="centralized").status == "infeasible"
+
+
 def _spread_star(n: int, transitions: str) -> dict:
     """``benchmarks/team.py``'s ``family(n, "star", 20)``: leaves on a circle around the hub, each goal three cells
     further out (the coupling pulls every leaf back towards the hub)."""
