@@ -35,12 +35,9 @@ from __future__ import annotations
 
 import math
 import time
-from dataclasses import dataclass
 from fractions import Fraction  # noqa: F401 - used by the doctests
 from functools import lru_cache
 from typing import TYPE_CHECKING
-
-import numpy as np
 
 from ..abstraction.transitions import transition_coefficients
 from ..automata.alternating import FormulaAutomaton
@@ -57,54 +54,59 @@ _STALL = 20  # ... and at most this many rounds in a row without fewer violation
 _WIDEST = 48  # ... doubled at each local minimum while it has no accepting run in it, up to this many sides
 
 
-@dataclass(frozen=True)
 class PostGeometry:
-    """The geometry of ``Post_i`` that :func:`repair` reads (built by :func:`post_geometry`).
+    """The geometry of ``Post_i`` that :func:`repair` reads (built by :func:`post_geometry`); cell centres and grid
+    boxes are read from the decomposition on first use and kept.
 
-    Attributes
+    Parameters
     ----------
-    centres : tuple of tuple of float
-        Cell centres.
-    lower, upper : tuple of tuple of float
-        Each cell's grid box (a cut cell's box contains it).
-    side : float
-        The largest grid box side.
+    decomposition : Decomposition
+        The cells.
     coefficients : callable
         ``coefficients(n_neighbours) -> (a, b, radius)``: ``Post_i``'s ball is centred at
         ``a x_cell + b sum_j x_j`` (:func:`~mitlplan.abstraction.transitions.transition_coefficients`).
-    find_cell : callable
-        ``find_cell(point) -> cell or None``.
-    cells_in_ball : callable
-        ``cells_in_ball(centre, radius) -> frozenset``.
-    adjacent : callable
-        ``adjacent(cell) -> frozenset``: the cells sharing a side or a corner with it.
     """
 
-    centres: tuple
-    lower: tuple
-    upper: tuple
-    side: float
-    coefficients: object
-    find_cell: object
-    cells_in_ball: object
-    adjacent: object
+    def __init__(self, decomposition, coefficients) -> None:
+        self.decomposition, self.coefficients = decomposition, coefficients
+        self.side = float(max(decomposition.h))  # the largest grid box side
+        self._centres: dict = {}
+        self._boxes: dict = {}
+        self.adjacent = lru_cache(maxsize=1 << 16)(decomposition.neighbors)  # cells sharing a side or a corner
+
+    def __repr__(self) -> str:
+        return f"PostGeometry({self.decomposition.n_cells} cells)"
+
+    def centre(self, cell) -> tuple[float, ...]:
+        """The cell's centre."""
+        found = self._centres.get(cell)
+        if found is None:
+            found = self._centres[cell] = tuple(float(v) for v in self.decomposition.centres[cell])
+        return found
+
+    def box(self, cell) -> tuple[tuple[float, float], ...]:
+        """The cell's grid box, ``(lo, hi)`` per axis (a cut cell's box contains it)."""
+        found = self._boxes.get(cell)
+        if found is None:
+            dec = self.decomposition
+            found = self._boxes[cell] = dec.box_bounds(dec.grid_index(cell))
+        return found
 
     def centre_of_post(self, cell, specs: tuple) -> tuple[tuple[float, ...], float]:
         """``Post_i``'s ball for neighbours in the cells ``specs``: ``(centre, radius)``."""
         a, b, radius = self.coefficients(len(specs))
-        xs = self.centres
-        centre = tuple(a * x + b * sum(xs[j][d] for j in specs) for d, x in enumerate(xs[cell]))
+        others = [self.centre(j) for j in specs]
+        centre = tuple(a * x + b * sum(o[d] for o in others) for d, x in enumerate(self.centre(cell)))
         return centre, radius
 
     def drift(self, cell, specs: tuple):
         """The cell of ``Post_i``'s ball centre (where the agent goes with no input), or None outside."""
-        return self.find_cell(self.centre_of_post(cell, specs)[0])
+        return self.decomposition.find_cell(self.centre_of_post(cell, specs)[0])
 
     def miss(self, cell, specs: tuple, target) -> float:
         """How far ``target``'s box lies outside ``Post_i``'s ball, in grid box sides (0 when it meets it)."""
         centre, radius = self.centre_of_post(cell, specs)
-        gap = math.hypot(*(max(lo - c, c - hi, 0.0) for c, lo, hi in zip(centre, self.lower[target],
-                                                                         self.upper[target], strict=True)))
+        gap = math.hypot(*(max(lo - c, c - hi, 0.0) for c, (lo, hi) in zip(centre, self.box(target), strict=True)))
         return max(0.0, gap - radius) / self.side
 
     def near(self, cells: frozenset) -> frozenset:
@@ -114,10 +116,10 @@ class PostGeometry:
 
     def around(self, cell, sides: float) -> frozenset:
         """The cells whose centres differ from ``cell``'s by at most ``sides`` grid box sides on every axis."""
-        here = self.centres[cell]
+        here = self.centre(cell)
         reach = sides * self.side + 1e-9
-        return frozenset(c for c in self.cells_in_ball(here, reach * math.sqrt(len(here)) + self.side)
-                         if all(abs(x - y) <= reach for x, y in zip(self.centres[c], here, strict=True)))
+        near = self.decomposition.cells_in_ball(here, reach * math.sqrt(len(here)) + self.side)
+        return frozenset(c for c in near if all(abs(x - y) <= reach for x, y in zip(self.centre(c), here, strict=True)))
 
 
 def post_geometry(problem: Problem) -> PostGeometry:
@@ -146,9 +148,6 @@ def post_geometry(problem: Problem) -> PostGeometry:
     >>> g.drift(0, (3,)), round(g.miss(0, (3,), 3), 3), sorted(g.near(frozenset({0, 1})))
     (0, 1.7, [0, 1, 2])
     """
-    dec = problem.decomposition
-    index = np.stack(np.unravel_index(np.asarray(dec.cell_box), dec.shape), axis=1)
-    lower = np.asarray(dec.lo, dtype=float) + index * np.asarray(dec.h, dtype=float)
     cache: dict[int, tuple[float, float, float]] = {}
 
     def coefficients(n: int) -> tuple[float, float, float]:
@@ -158,10 +157,7 @@ def post_geometry(problem: Problem) -> PostGeometry:
             found = cache[n] = (a, b, problem.lam * problem.system.v_max * b)
         return found
 
-    upper = lower + np.asarray(dec.h, dtype=float)
-    rows = lambda array: tuple(tuple(map(float, row)) for row in array)  # noqa: E731 - plain floats are faster here
-    return PostGeometry(rows(dec.centres), rows(lower), rows(upper), float(max(dec.h)), coefficients, dec.find_cell,
-                        dec.cells_in_ball, lru_cache(maxsize=1 << 16)(dec.neighbors))  # fmt: skip
+    return PostGeometry(problem.decomposition, coefficients)
 
 
 class _Penalties:

@@ -109,7 +109,7 @@ class TeamModel:
     label: Callable[[int, Cell], frozenset]
     post_union: Callable[[int, frozenset, tuple], frozenset] | None = None  # the union of post over many cells
     post_each: Callable[[int, Sequence, tuple], list] | None = None  # post of each of many cells
-    geometry: object | None = None  # a mitlplan.team.repair.PostGeometry
+    geometry: object | None = field(default=None, repr=False, compare=False)  # a mitlplan.team.repair.PostGeometry
 
     @property
     def n_agents(self) -> int:
