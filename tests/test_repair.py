@@ -4,8 +4,12 @@ decentralized."""
 
 from __future__ import annotations
 
+import math
+
+import numpy as np
 import pytest
 from hypothesis import given, settings
+from hypothesis import strategies as st
 
 from mitlplan.automata.alternating import FormulaAutomaton
 from mitlplan.errors import SearchBudgetExceeded
@@ -85,9 +89,10 @@ def test_repair_keeps_to_its_budgets():
         assert exc.stats["product_states"] > 500
     else:
         raise AssertionError("the state budget was not kept")
-    for options in ({"seconds": 0.0}, {"max_rounds": 0}):
+    for options, why in (({"seconds": 0.0}, "seconds"), ({"max_rounds": 0}, "rounds"), ({"max_rounds": 1}, "rounds")):
         outcome = repair(model, automata, horizon=problem.horizon, budget=Budget(None, None), **options)
         assert outcome.run is None and not outcome.proven_infeasible
+        assert outcome.stats["stopped"] == why and outcome.stats["rounds"] == options.get("max_rounds", 0)
 
 
 def test_repair_solves_the_spread_out_star_decentralized():
@@ -118,6 +123,35 @@ def test_auto_goes_on_to_the_integer_program_when_repair_finds_nothing(monkeypat
     tried = [(a["strategy"], a["found"]) for a in plan.stats["attempts"]]
     assert tried == [("best_response", False), ("repair", False), ("prioritized", False), ("milp", True)]
     assert "centralized" not in plan.stats["stage_seconds"]
+
+
+@settings(max_examples=40, deadline=None)
+@given(grid_problems(), st.randoms(use_true_random=False))
+def test_the_geometry_has_the_ball_of_post(problem, rnd):
+    """PostGeometry's ball (the hot path of repair) is the one of mitlplan.abstraction.transitions.ball, and its
+    miss is 0 exactly for the targets of Post (up to Post's margin against grazing balls)."""
+    from mitlplan.abstraction.transitions import ball
+
+    model, dec = problem.team_model(), problem.decomposition
+    geometry = model.geometry
+    for _ in range(10):
+        i = rnd.randrange(model.n_agents)
+        cell = rnd.randrange(dec.n_cells)
+        specs = tuple(rnd.randrange(dec.n_cells) for _ in model.neighbors[i])
+        centre, radius = geometry.centre_of_post(cell, specs)
+        expected, expected_radius, _f = ball(dec, problem.system, i, cell, specs, lam=problem.lam, dt=problem.dt,
+                                             transitions=problem.transitions)  # fmt: skip
+        assert np.allclose(centre, expected, rtol=1e-12, atol=1e-12 * geometry.side)
+        assert math.isclose(radius, expected_radius, rel_tol=1e-12)
+        post = model.post(i, cell, specs)
+        for target in range(dec.n_cells):
+            miss = geometry.miss(cell, specs, target)
+            box = dec.box_bounds(dec.grid_index(target))  # whole cells here: the box is the cell
+            gap = math.hypot(*(max(lo - c, c - hi, 0.0) for c, (lo, hi) in zip(expected, box, strict=True)))
+            if target in post:
+                assert miss == 0
+            else:  # outside Post: a positive miss, or a ball that only grazes the box (Post leaves it out)
+                assert miss > 0 or abs(gap - radius) <= 1e-6 * geometry.side, (target, miss, gap, radius)
 
 
 @pytest.mark.parametrize("transitions", ["paper", "flow"])

@@ -34,8 +34,8 @@ from ..logic.semantics import holds
 from ..logic.words import TimedWord
 from ..wts.budget import check_budget
 from .explain import explain_infeasible
+from .geometry import post_geometry
 from .integer import integer_program_synthesis, unsupported
-from .repair import post_geometry
 from .result import AgentReport, TeamPlan, _number, met_time  # noqa: F401 - re-exported
 from .synthesis import (
     STRATEGIES,

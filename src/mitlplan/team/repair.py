@@ -1,4 +1,4 @@
-"""Beyond the paper: consistency repair by weighted local search (a distributed breakout).
+"""Beyond the paper: consistency repair by weighted local search (a breakout search, after the distributed breakout).
 
 Def. consistent_runs asks that every agent's every transition lie in ``Post_i`` of the cells its neighbours actually
 occupy. Strategy ``repair`` (:func:`repair`) searches for such a joint run by letting the agents re-plan in turn,
@@ -10,7 +10,8 @@ each one exactly against its neighbours' current runs, with its formula a hard c
    start from the individual runs of step 1.
 2. A round re-plans every agent ``a`` once: its cheapest accepting run in the product of its cells, the steps
    ``0..H`` and its formula's automaton (exact, layer by layer), where a move may leave ``Post_a`` for a cell next
-   to it (:meth:`PostGeometry.near`) and stays within ``_REACH`` cell sides of ``a``'s current run on every axis.
+   to it (:meth:`PostGeometry.near`) and stays within ``_REACH`` cell sides of ``a``'s current run on every axis
+   (without geometry: any cell of ``Post_a`` with the neighbours anywhere in their reachable cells).
    Cost, compared lexicographically: (1) the weighted penalty of the transitions ``a`` takes part in -- its own,
    and each neighbour's at every step (a neighbour's ``Post`` depends on ``a``'s cell); (2) the task cost of
    :mod:`mitlplan.team.synthesis`; (3) the steps off ``a``'s current run. A transition outside ``Post_i`` costs
@@ -27,25 +28,21 @@ each one exactly against its neighbours' current runs, with its formula a hard c
    of infeasibility). An agent without an individual run proves the problem
    infeasible, as in best response.
 
-Each agent's re-plan reads only its neighbours' runs and their neighbours' cells (to evaluate their ``Post``):
-the computation is local to a neighbourhood, as in the paper's decentralized steps.
+Each agent's re-plan reads only its neighbours' runs and their neighbours' cells (to evaluate their ``Post``), as
+in the paper's decentralized steps; the tests for a local minimum and for the end look at the whole joint run
+(a coordinator's check, as the paper's consistency check of step 3).
 """
 
 from __future__ import annotations
 
-import math
 import time
 from fractions import Fraction  # noqa: F401 - used by the doctests
 from functools import lru_cache
-from typing import TYPE_CHECKING
 
-from ..abstraction.transitions import transition_coefficients
 from ..automata.alternating import FormulaAutomaton
 from ..wts.search import Budget
+from .geometry import PostGeometry  # noqa: F401 - documented here, re-exported
 from .synthesis import SynthesisOutcome, TeamModel, _joint, _sorted_cells, consistency_violations, plan_agent
-
-if TYPE_CHECKING:
-    from .plan import Problem
 
 _VIOLATION = 0.1  # the penalty of a violated transition beyond its miss distance (in cell sides)
 _REACH = 3  # a re-planned run stays within this many cell sides of the agent's current run, per axis
@@ -54,120 +51,14 @@ _STALL = 20  # ... and at most this many rounds in a row without fewer violation
 _WIDEST = 48  # ... doubled at each local minimum while it has no accepting run in it, up to this many sides
 
 
-class PostGeometry:
-    """The geometry of ``Post_i`` that :func:`repair` reads (built by :func:`post_geometry`); cell centres and grid
-    boxes are read from the decomposition on first use and kept.
-
-    Parameters
-    ----------
-    decomposition : Decomposition
-        The cells.
-    coefficients : callable
-        ``coefficients(n_neighbours) -> (a, b, radius)``: ``Post_i``'s ball is centred at
-        ``a x_cell + b sum_j x_j`` (:func:`~mitlplan.abstraction.transitions.transition_coefficients`).
-    """
-
-    def __init__(self, decomposition, coefficients) -> None:
-        self.decomposition, self.coefficients = decomposition, coefficients
-        self.side = float(max(decomposition.h))  # the largest grid box side
-        self._centres: dict = {}
-        self._boxes: dict = {}
-        self.adjacent = lru_cache(maxsize=1 << 16)(decomposition.neighbors)  # cells sharing a side or a corner
-
-    def __repr__(self) -> str:
-        return f"PostGeometry({self.decomposition.n_cells} cells)"
-
-    def centre(self, cell) -> tuple[float, ...]:
-        """The cell's centre."""
-        found = self._centres.get(cell)
-        if found is None:
-            found = self._centres[cell] = tuple(float(v) for v in self.decomposition.centres[cell])
-        return found
-
-    def box(self, cell) -> tuple[tuple[float, float], ...]:
-        """The cell's grid box, ``(lo, hi)`` per axis (a cut cell's box contains it)."""
-        found = self._boxes.get(cell)
-        if found is None:
-            dec = self.decomposition
-            found = self._boxes[cell] = dec.box_bounds(dec.grid_index(cell))
-        return found
-
-    def centre_of_post(self, cell, specs: tuple) -> tuple[tuple[float, ...], float]:
-        """``Post_i``'s ball for neighbours in the cells ``specs``: ``(centre, radius)``."""
-        a, b, radius = self.coefficients(len(specs))
-        others = [self.centre(j) for j in specs]
-        centre = tuple(a * x + b * sum(o[d] for o in others) for d, x in enumerate(self.centre(cell)))
-        return centre, radius
-
-    def drift(self, cell, specs: tuple):
-        """The cell of ``Post_i``'s ball centre (where the agent goes with no input), or None outside."""
-        return self.decomposition.find_cell(self.centre_of_post(cell, specs)[0])
-
-    def miss(self, cell, specs: tuple, target) -> float:
-        """How far ``target``'s box lies outside ``Post_i``'s ball, in grid box sides (0 when it meets it)."""
-        centre, radius = self.centre_of_post(cell, specs)
-        gap = math.hypot(*(max(lo - c, c - hi, 0.0) for c, (lo, hi) in zip(centre, self.box(target), strict=True)))
-        return max(0.0, gap - radius) / self.side
-
-    def near(self, cells: frozenset) -> frozenset:
-        """``cells`` and the cells next to them (sharing a side or a corner): the moves a re-plan considers from
-        ``Post_i``."""
-        return frozenset().union(cells, *map(self.adjacent, cells))
-
-    def around(self, cell, sides: float) -> frozenset:
-        """The cells whose centres differ from ``cell``'s by at most ``sides`` grid box sides on every axis."""
-        here = self.centre(cell)
-        reach = sides * self.side + 1e-9
-        near = self.decomposition.cells_in_ball(here, reach * math.sqrt(len(here)) + self.side)
-        return frozenset(c for c in near if all(abs(x - y) <= reach for x, y in zip(self.centre(c), here, strict=True)))
-
-
-def post_geometry(problem: Problem) -> PostGeometry:
-    """The :class:`PostGeometry` of a problem's abstraction (its decomposition, ``lam``, ``v_max``, ``dt``).
-
-    Parameters
-    ----------
-    problem : Problem
-        The problem.
-
-    Returns
-    -------
-    PostGeometry
-        Its geometry.
-
-    Examples
-    --------
-    >>> from mitlplan.abstraction import Region, decompose
-    >>> from mitlplan.dynamics import CoupledSystem
-    >>> from mitlplan.team.plan import Problem
-    >>> dec = decompose([(0, 4), (0, 1)], [Region([(3, 4), (0, 1)], "goal")], cell_size=1)
-    >>> problem = Problem.build(CoupledSystem(2, [(0, 1)], v_max=10), dec, starts=[(0.5, 0.5), (3.5, 0.5)],
-    ...                         services=[{"goal"}, {"goal"}], formulas=["F[0,0.3] goal", "G[0,0.3] goal"],
-    ...                         lam=0.5, dt="0.1", horizon=3)
-    >>> g = post_geometry(problem)
-    >>> g.drift(0, (3,)), round(g.miss(0, (3,), 3), 3), sorted(g.near(frozenset({0, 1})))
-    (0, 1.7, [0, 1, 2])
-    """
-    cache: dict[int, tuple[float, float, float]] = {}
-
-    def coefficients(n: int) -> tuple[float, float, float]:
-        found = cache.get(n)
-        if found is None:
-            a, b = transition_coefficients(n, problem.dt, problem.transitions)
-            found = cache[n] = (a, b, problem.lam * problem.system.v_max * b)
-        return found
-
-    return PostGeometry(problem.decomposition, coefficients)
-
-
 class _Penalties:
     """The weighted penalty of each (agent, step) transition of the current joint run."""
 
     def __init__(self, model: TeamModel, horizon: int) -> None:
-        self.model, self.horizon = model, horizon
+        self.model = model
         self.weight = [[1.0] * horizon for _ in range(model.n_agents)]
 
-    def of(self, i: int, k: int, cells_k, target, *, weighted: bool = True) -> float:
+    def of(self, i: int, k: int, cells_k, target) -> float:
         """Agent ``i``'s move to ``target`` at step ``k`` with the agents in ``cells_k``: 0 when it is in
         ``Post_i``, else ``w (c + miss)``."""
         model = self.model
@@ -176,7 +67,7 @@ class _Penalties:
             return 0.0
         geometry = model.geometry
         miss = 0.0 if geometry is None else geometry.miss(cells_k[i], specs, target)
-        return (_VIOLATION + miss) * (self.weight[i][k] if weighted else 1.0)
+        return (_VIOLATION + miss) * self.weight[i][k]
 
 
 def _drift_runs(model: TeamModel, horizon: int) -> dict[int, tuple]:
@@ -279,12 +170,14 @@ def repair(model, automata, *, horizon, budget, reach=None, max_rounds=None, sec
         Rounds of re-planning (default 100; the search also stops after 20 rounds in a row without fewer violations
         than ever before).
     seconds : float, optional
-        Stop without a plan after this many seconds (``budget``'s limit still raises).
+        Stop without a plan once this many seconds have passed, checked between rounds (``budget``'s time limit is
+        checked within them, and raises).
 
     Returns
     -------
     SynthesisOutcome
         The run when a round ends without violations; ``proven_infeasible`` when an agent has no individual run.
+        Without a run, ``stats["stopped"]`` says why: ``"rounds"``, ``"stalled"`` or ``"seconds"``.
 
     Examples
     --------
@@ -315,8 +208,10 @@ def repair(model, automata, *, horizon, budget, reach=None, max_rounds=None, sec
     waiting = [False] * n  # per agent: no accepting run in its window this round (it keeps its current run)
     sides = [_REACH] * n  # per agent, its window's half width in cell sides
     least = None  # (the fewest violations after a round so far, that round)
+    stopped = "rounds"
     for _ in range(max_rounds):
         if seconds is not None and time.perf_counter() - t0 > seconds:
+            stopped = "seconds"
             break
         stats["rounds"] += 1
         changed = False
@@ -343,14 +238,13 @@ def repair(model, automata, *, horizon, budget, reach=None, max_rounds=None, sec
         if least is None or len(violations) < least[0]:
             least = (len(violations), stats["rounds"])
         elif stats["rounds"] - least[1] >= _STALL:  # no fewer violations for _STALL rounds: give up
-            stats["stalled"] = True
+            stopped = "stalled"
             break
         if not changed:  # a local minimum: the transitions still violated weigh more from now on, and the agents
             stats["breakouts"] += 1  # without an accepting run in their window look twice as far
             for v in violations:
-                if v.step < horizon:
-                    penalties.weight[v.agent][v.step] += 1.0
+                penalties.weight[v.agent][v.step] += 1.0
             for a in range(n):
                 if waiting[a]:
                     sides[a] *= 2
-    return SynthesisOutcome(None, "consistency repair", stats=stats)
+    return SynthesisOutcome(None, "consistency repair", stats={**stats, "stopped": stopped})

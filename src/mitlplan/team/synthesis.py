@@ -87,7 +87,7 @@ class TeamModel:
         ``post_each(i, cells, specs)``: the list ``[post(i, cell, specs) for cell in cells]``, computed at once
         (used for the centralized search's estimates; default: the single calls).
     geometry : PostGeometry, optional
-        The geometry of ``Post_i`` (:class:`mitlplan.team.repair.PostGeometry`: ball centres, cell boxes), read by
+        The geometry of ``Post_i`` (:class:`mitlplan.team.geometry.PostGeometry`: ball centres, cell boxes), read by
         strategy ``repair``; None for a model without geometry.
 
     Examples
@@ -109,7 +109,7 @@ class TeamModel:
     label: Callable[[int, Cell], frozenset]
     post_union: Callable[[int, frozenset, tuple], frozenset] | None = None  # the union of post over many cells
     post_each: Callable[[int, Sequence, tuple], list] | None = None  # post of each of many cells
-    geometry: object | None = field(default=None, repr=False, compare=False)  # a mitlplan.team.repair.PostGeometry
+    geometry: object | None = field(default=None, repr=False, compare=False)  # a team.geometry.PostGeometry
 
     @property
     def n_agents(self) -> int:
@@ -756,6 +756,7 @@ def prioritized(model, automata, *, horizon, budget, orders=None, max_rounds=Non
     return SynthesisOutcome(None, "prioritized planning with conflict repair", stats=stats)
 
 
+_AUTO_REPAIR_SECONDS = 30  # auto: most seconds for strategy repair (checked between its rounds)
 STRATEGIES = ("auto", "paper", "prioritized", "best_response", "repair", "centralized", "milp")
 _AUTO_MILP_SECONDS = 10.0  # most seconds auto gives the integer program (it has no state budget to stop it)
 
@@ -786,9 +787,9 @@ def synthesize_team(
     horizon : int or None
         Steps of a finite plan, or None for lassos.
     strategy : str, optional
-        ``"auto"`` (default: best response, then repair with half of the time left, then prioritized, then
-        ``integer_program`` when given, then centralized), ``"paper"``, ``"best_response"``, ``"repair"``,
-        ``"prioritized"`` or ``"centralized"`` (``"milp"`` needs the problem's geometry:
+        ``"auto"`` (default: best response, then repair with half of the time left and at most 30 s, then
+        prioritized, then ``integer_program`` when given, then centralized), ``"paper"``, ``"best_response"``,
+        ``"repair"``, ``"prioritized"`` or ``"centralized"`` (``"milp"`` needs the problem's geometry:
         :func:`mitlplan.team.plan.synthesize`).
     max_states : int or None, optional
         State budget.
@@ -872,9 +873,11 @@ def synthesize_team(
             outcome = run_stage("best_response", best_response, horizon=horizon)
         if horizon is not None and (strategy == "repair" or (strategy == "auto" and outcome.run is None
                                                             and not outcome.proven_infeasible)):  # fmt: skip
-            seconds = None  # under auto, half of the time left (prioritized, milp and step 4 get the rest)
-            if strategy == "auto" and budget.timeout is not None:
-                seconds = (budget.timeout - (time.perf_counter() - budget.start)) / 2
+            seconds = None  # under auto, at most _AUTO_REPAIR_SECONDS and half of the time left (for the others)
+            if strategy == "auto":
+                seconds = _AUTO_REPAIR_SECONDS
+                if budget.timeout is not None:
+                    seconds = min(seconds, (budget.timeout - (time.perf_counter() - budget.start)) / 2)
             outcome = run_stage("repair", repair, horizon=horizon, seconds=seconds)
         if horizon is not None and (strategy == "prioritized" or (strategy == "auto" and outcome.run is None
                                                                  and not outcome.proven_infeasible)):  # fmt: skip
