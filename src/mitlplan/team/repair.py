@@ -57,17 +57,19 @@ class _Penalties:
     def __init__(self, model: TeamModel, horizon: int) -> None:
         self.model = model
         self.weight = [[1.0] * horizon for _ in range(model.n_agents)]
+        self._unweighted = lru_cache(maxsize=1 << 20)(self._unweighted_of)
+
+    def _unweighted_of(self, i: int, cell, specs: tuple, target) -> float:
+        if target in self.model.post(i, cell, specs):
+            return 0.0
+        geometry = self.model.geometry
+        return _VIOLATION + (0.0 if geometry is None else geometry.miss(cell, specs, target))
 
     def of(self, i: int, k: int, cells_k, target) -> float:
         """Agent ``i``'s move to ``target`` at step ``k`` with the agents in ``cells_k``: 0 when it is in
         ``Post_i``, else ``w (c + miss)``."""
-        model = self.model
-        specs = tuple(cells_k[j] for j in model.neighbors[i])
-        if target in model.post(i, cells_k[i], specs):
-            return 0.0
-        geometry = model.geometry
-        miss = 0.0 if geometry is None else geometry.miss(cells_k[i], specs, target)
-        return (_VIOLATION + miss) * self.weight[i][k]
+        specs = tuple(cells_k[j] for j in self.model.neighbors[i])
+        return self._unweighted(i, cells_k[i], specs, target) * self.weight[i][k]
 
 
 def _drift_runs(model: TeamModel, horizon: int) -> dict[int, tuple]:
