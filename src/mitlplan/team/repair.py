@@ -25,8 +25,7 @@ each one exactly against its neighbours' current runs, with its formula a hard c
 4. The first joint run without a violation (checked exactly: :func:`~mitlplan.team.synthesis.consistency_violations`)
    in which every agent's run is accepting is returned; after ``max_rounds`` rounds, ``_STALL`` rounds in a row
    without fewer violations than ever before, or ``seconds`` seconds, the strategy reports no plan (not a proof
-   of infeasibility). An agent without an individual run proves the problem
-   infeasible, as in best response.
+   of infeasibility). An agent without an individual run proves the problem infeasible, as in best response.
 
 Each agent's re-plan reads only its neighbours' runs and their neighbours' cells (to evaluate their ``Post``), as
 in the paper's decentralized steps; the tests for a local minimum and for the end look at the whole joint run
