@@ -98,7 +98,7 @@ def test_repair_keeps_to_its_budgets():
 def test_repair_solves_the_spread_out_star_decentralized():
     """The six-agent spread-out star (flow transitions), where best response and prioritized find no consistent
     joint run: repair returns one, verified (step 5), without the centralized product; so does auto, taking it
-    right after best response."""
+    right after best response and the centralized search's first 200,000 states."""
     problem = parse_scenario(_spread_star(6, "flow"), source="star6.yaml").problem()
     plan = synthesize(problem, strategy="repair", timeout=120)
     _check_plan(problem, plan)
@@ -106,8 +106,8 @@ def test_repair_solves_the_spread_out_star_decentralized():
     assert set(plan.stats["stage_seconds"]) >= {"repair"} and "centralized" not in plan.stats["stage_seconds"]
     auto = synthesize(problem, timeout=120)
     _check_plan(problem, auto)
-    assert [(a["strategy"], a["found"]) for a in auto.stats["attempts"]] == [("best_response", False),
-                                                                             ("repair", True)]  # fmt: skip
+    assert [(a["strategy"], a["found"]) for a in auto.stats["attempts"]] == [
+        ("best_response", False), ("centralized probe", False), ("repair", True)]  # fmt: skip
 
 
 def test_auto_goes_on_to_the_integer_program_when_repair_finds_nothing(monkeypatch):
@@ -121,7 +121,8 @@ def test_auto_goes_on_to_the_integer_program_when_repair_finds_nothing(monkeypat
     _check_plan(problem, plan)
     assert plan.method == "integer program (HiGHS)"
     tried = [(a["strategy"], a["found"]) for a in plan.stats["attempts"]]
-    assert tried == [("best_response", False), ("repair", False), ("prioritized", False), ("milp", True)]
+    assert tried == [("best_response", False), ("centralized probe", False), ("repair", False), ("prioritized", False),
+                     ("milp", True)]  # fmt: skip
     assert "centralized" not in plan.stats["stage_seconds"]
 
 
@@ -163,3 +164,30 @@ def test_repair_returns_the_same_run_for_the_same_problem(transitions):
     first = repair(model, automata, horizon=problem.horizon, budget=Budget(None, None))
     again = repair(problem.team_model(), automata, horizon=problem.horizon, budget=Budget(None, None))
     assert first.run is not None and first.run == again.run and first.stats == again.stats
+
+
+def test_the_centralized_probe_of_auto_answers_or_steps_aside():
+    """auto's first centralized search (at most 200,000 states): within its share it gives the complete search's
+    answer; past it, no run and no proof, its states counted in the caller's budget; past the caller's own state
+    budget it raises as the caller's search would."""
+    from mitlplan.logic.parser import parse_mitl
+    from mitlplan.team.synthesis import _centralized_probe
+    from test_team import _line_model
+
+    labels = [[frozenset({"g"}) if c == 4 else frozenset() for c in range(5)] for _ in range(2)]
+    model = _line_model(2, 5, [(0, 1)], labels)
+    formulas = [parse_mitl("F[0,4] g"), parse_mitl("F[0,4] g")]
+    automata = _automata(model, formulas)
+    full = centralized(model, automata, horizon=4, budget=Budget(None, None))
+    probe = _centralized_probe(model, automata, horizon=4, budget=Budget(None, None), max_states=200_000)
+    assert probe.run == full.run and probe.run is not None
+    caller = Budget(None, None)
+    cut = _centralized_probe(model, automata, horizon=4, budget=caller, max_states=2)
+    assert cut.run is None and not cut.proven_infeasible and cut.stats == {"stopped": "2 states"}
+    assert caller.states > 2
+    with pytest.raises(SearchBudgetExceeded):
+        _centralized_probe(model, automata, horizon=4, budget=Budget(2, None), max_states=200_000)
+    impossible = [parse_mitl("F[0,1] g"), parse_mitl("F[0,4] g")]  # g is four cells away
+    proof = _centralized_probe(model, _automata(model, impossible), horizon=4, budget=Budget(None, None),
+                               max_states=200_000)  # fmt: skip
+    assert proof.run is None and proof.proven_infeasible

@@ -534,11 +534,11 @@ def synthesize(
     problem : Problem
         The problem.
     strategy : str, optional
-        ``"auto"`` (default: best response, then repair, then prioritized, then ``milp`` where it applies, then
-        centralized), ``"paper"``, ``"best_response"``, ``"repair"`` (consistency repair by weighted local search:
-        :mod:`mitlplan.team.repair`), ``"prioritized"``, ``"centralized"`` or ``"milp"`` (finite horizons on a 2-D
-        grid of whole cells, tasks ``F_I a``, ``G_I a``, ``G_I !a``: an integer program,
-        :mod:`mitlplan.team.integer`).
+        ``"auto"`` (default: best response, then centralized with at most 200,000 states, then repair, then
+        prioritized, then ``milp`` where it applies, then centralized), ``"paper"``, ``"best_response"``,
+        ``"repair"`` (consistency repair by weighted local search: :mod:`mitlplan.team.repair`), ``"prioritized"``,
+        ``"centralized"`` or ``"milp"`` (finite horizons on a 2-D grid of whole cells, tasks ``F_I a``, ``G_I a``,
+        ``G_I !a``: an integer program, :mod:`mitlplan.team.integer`).
     max_states : int or None, optional
         State budget of the searches (``milp`` has none but ``timeout``).
     timeout : float or None, optional

@@ -24,7 +24,8 @@ Strategies (every one ends with the exact consistency check; ``auto`` is the def
 * ``centralized`` -- step 4: the product ``T_p ⊗ A_p`` explored on the fly (A* with operator decomposition for
   finite horizons, batched in numpy: :mod:`mitlplan.team.batched`); complete, so exhausting it proves the problem
   infeasible.
-* ``auto`` -- ``best_response``, then ``repair``, then ``prioritized``, then (through
+* ``auto`` -- ``best_response``, then ``centralized`` with at most 200,000 states (small problems end there, with
+  an optimal run or a proof), then ``repair``, then ``prioritized``, then (through
   :func:`mitlplan.team.plan.synthesize`) ``milp`` where it applies, then ``centralized``.
 
 Each agent's individual WTS uses an over-approximation of ``Post_i`` where a neighbour's cell is unknown: the model's
@@ -757,6 +758,26 @@ def prioritized(model, automata, *, horizon, budget, orders=None, max_rounds=Non
 
 
 _AUTO_REPAIR_SECONDS = 30  # auto: most seconds for strategy repair (checked between its rounds)
+_AUTO_PROBE_STATES = 200_000  # auto: the centralized search first with this many states, before repair
+
+
+def _centralized_probe(model, automata, *, horizon, budget, reach=None, max_states: int) -> SynthesisOutcome:
+    """Step 4 with at most ``max_states`` of ``budget``'s states: its answer when it finishes (a run or a proof of
+    infeasibility), else no run (its states count in ``budget``; ``budget``'s own time limit still raises)."""
+    left = None if budget.max_states is None else max(0, budget.max_states - budget.states)
+    sub = Budget(max_states if left is None else min(max_states, left), budget.timeout)
+    sub.start = budget.start  # the caller's clock: its time limit holds inside
+    try:
+        outcome = centralized(model, automata, horizon=horizon, budget=sub, reach=reach)
+    except SearchBudgetExceeded:
+        budget.check_time()  # the caller's time is up: say so; otherwise only the probe's share ran out
+        outcome = SynthesisOutcome(None, "centralized product (step 4)", stats={"stopped": f"{max_states} states"})
+    finally:
+        budget.states += sub.states
+        budget.edges += sub.edges
+    if budget.max_states is not None and budget.states > budget.max_states:
+        budget.count_states(0)  # the caller's state budget is spent: raise as its own search would
+    return outcome
 STRATEGIES = ("auto", "paper", "prioritized", "best_response", "repair", "centralized", "milp")
 _AUTO_MILP_SECONDS = 10.0  # most seconds auto gives the integer program (it has no state budget to stop it)
 
@@ -787,8 +808,9 @@ def synthesize_team(
     horizon : int or None
         Steps of a finite plan, or None for lassos.
     strategy : str, optional
-        ``"auto"`` (default: best response, then repair with half of the time left and at most 30 s, then
-        prioritized, then ``integer_program`` when given, then centralized), ``"paper"``, ``"best_response"``,
+        ``"auto"`` (default: best response, then the centralized search with at most 200,000 states, then repair
+        with half of the time left and at most 30 s, then prioritized, then ``integer_program`` when given, then
+        centralized), ``"paper"``, ``"best_response"``,
         ``"repair"``, ``"prioritized"`` or ``"centralized"`` (``"milp"`` needs the problem's geometry:
         :func:`mitlplan.team.plan.synthesize`).
     max_states : int or None, optional
@@ -871,6 +893,9 @@ def synthesize_team(
         outcome = None
         if horizon is not None and strategy in ("auto", "best_response"):
             outcome = run_stage("best_response", best_response, horizon=horizon)
+        if strategy == "auto" and horizon is not None and outcome.run is None and not outcome.proven_infeasible:
+            outcome = run_stage("centralized probe", _centralized_probe, horizon=horizon,
+                                max_states=_AUTO_PROBE_STATES)  # fmt: skip
         if horizon is not None and (strategy == "repair" or (strategy == "auto" and outcome.run is None
                                                             and not outcome.proven_infeasible)):  # fmt: skip
             seconds = None  # under auto, at most _AUTO_REPAIR_SECONDS and half of the time left (for the others)
