@@ -167,9 +167,9 @@ def test_repair_returns_the_same_run_for_the_same_problem(transitions):
 
 
 def test_the_centralized_probe_of_auto_answers_or_steps_aside():
-    """auto's first centralized search (at most 200,000 states): within its share it gives the complete search's
-    answer; past it, no run and no proof, its states counted in the caller's budget; past the caller's own state
-    budget it raises as the caller's search would."""
+    """auto's first centralized search (at most 200,000 states and 1 s): within its share it gives the complete
+    search's answer; past it, no run and no proof, its states counted in the caller's budget; past the caller's own
+    state budget it raises as the caller's search would."""
     from mitlplan.logic.parser import parse_mitl
     from mitlplan.team.synthesis import _centralized_probe
     from test_team import _line_model
@@ -187,6 +187,9 @@ def test_the_centralized_probe_of_auto_answers_or_steps_aside():
     assert caller.states > 2
     with pytest.raises(SearchBudgetExceeded):
         _centralized_probe(model, automata, horizon=4, budget=Budget(2, None), max_states=200_000)
+    timed_out = _centralized_probe(model, automata, horizon=4, budget=Budget(None, None), max_states=200_000,
+                                   max_seconds=0.0)  # its own time share: no run, no raise  # fmt: skip
+    assert timed_out.run is None and timed_out.stats == {"stopped": "200000 states or 0 s"}
     impossible = [parse_mitl("F[0,1] g"), parse_mitl("F[0,4] g")]  # g is four cells away
     proof = _centralized_probe(model, _automata(model, impossible), horizon=4, budget=Budget(None, None),
                                max_states=200_000)  # fmt: skip

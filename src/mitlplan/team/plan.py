@@ -534,7 +534,7 @@ def synthesize(
     problem : Problem
         The problem.
     strategy : str, optional
-        ``"auto"`` (default: best response, then centralized with at most 200,000 states, then repair, then
+        ``"auto"`` (default: best response, then centralized for at most 200,000 states and 1 s, then repair, then
         prioritized, then ``milp`` where it applies, then centralized), ``"paper"``, ``"best_response"``,
         ``"repair"`` (consistency repair by weighted local search: :mod:`mitlplan.team.repair`), ``"prioritized"``,
         ``"centralized"`` or ``"milp"`` (finite horizons on a 2-D grid of whole cells, tasks ``F_I a``, ``G_I a``,

@@ -24,8 +24,8 @@ Strategies (every one ends with the exact consistency check; ``auto`` is the def
 * ``centralized`` -- step 4: the product ``T_p ⊗ A_p`` explored on the fly (A* with operator decomposition for
   finite horizons, batched in numpy: :mod:`mitlplan.team.batched`); complete, so exhausting it proves the problem
   infeasible.
-* ``auto`` -- ``best_response``, then ``centralized`` with at most 200,000 states (small problems end there, with
-  an optimal run or a proof), then ``repair``, then ``prioritized``, then (through
+* ``auto`` -- ``best_response``, then ``centralized`` for at most 200,000 states and 1 s (small problems end there,
+  with an optimal run or a proof), then ``repair``, then ``prioritized``, then (through
   :func:`mitlplan.team.plan.synthesize`) ``milp`` where it applies, then ``centralized``.
 
 Each agent's individual WTS uses an over-approximation of ``Post_i`` where a neighbour's cell is unknown: the model's
@@ -758,20 +758,28 @@ def prioritized(model, automata, *, horizon, budget, orders=None, max_rounds=Non
 
 
 _AUTO_REPAIR_SECONDS = 30  # auto: most seconds for strategy repair (checked between its rounds)
-_AUTO_PROBE_STATES = 200_000  # auto: the centralized search first with this many states, before repair
+_AUTO_PROBE_STATES = 200_000  # auto: the centralized search first with this many states and seconds, before repair
+_AUTO_PROBE_SECONDS = 1.0
 
 
-def _centralized_probe(model, automata, *, horizon, budget, reach=None, max_states: int) -> SynthesisOutcome:
-    """Step 4 with at most ``max_states`` of ``budget``'s states: its answer when it finishes (a run or a proof of
-    infeasibility), else no run (its states count in ``budget``; ``budget``'s own time limit still raises)."""
+def _centralized_probe(model, automata, *, horizon, budget, reach=None, max_states: int,
+                       max_seconds: float | None = None) -> SynthesisOutcome:  # fmt: skip
+    """Step 4 with at most ``max_states`` of ``budget``'s states and ``max_seconds``: its answer when it finishes (a
+    run or a proof of infeasibility), else no run (its states count in ``budget``; ``budget``'s own limits still
+    raise)."""
     left = None if budget.max_states is None else max(0, budget.max_states - budget.states)
-    sub = Budget(max_states if left is None else min(max_states, left), budget.timeout)
+    timeout = budget.timeout
+    if max_seconds is not None:  # on the caller's clock, which starts at budget.start
+        until = time.perf_counter() - budget.start + max_seconds
+        timeout = until if timeout is None else min(timeout, until)
+    sub = Budget(max_states if left is None else min(max_states, left), timeout)
     sub.start = budget.start  # the caller's clock: its time limit holds inside
     try:
         outcome = centralized(model, automata, horizon=horizon, budget=sub, reach=reach)
     except SearchBudgetExceeded:
         budget.check_time()  # the caller's time is up: say so; otherwise only the probe's share ran out
-        outcome = SynthesisOutcome(None, "centralized product (step 4)", stats={"stopped": f"{max_states} states"})
+        share = f"{max_states} states" + ("" if max_seconds is None else f" or {max_seconds:g} s")
+        outcome = SynthesisOutcome(None, "centralized product (step 4)", stats={"stopped": share})
     finally:
         budget.states += sub.states
         budget.edges += sub.edges
@@ -808,8 +816,8 @@ def synthesize_team(
     horizon : int or None
         Steps of a finite plan, or None for lassos.
     strategy : str, optional
-        ``"auto"`` (default: best response, then the centralized search with at most 200,000 states, then repair
-        with half of the time left and at most 30 s, then prioritized, then ``integer_program`` when given, then
+        ``"auto"`` (default: best response, then the centralized search for at most 200,000 states and 1 s, then
+        repair with half of the time left and at most 30 s, then prioritized, then ``integer_program`` when given, then
         centralized), ``"paper"``, ``"best_response"``,
         ``"repair"``, ``"prioritized"`` or ``"centralized"`` (``"milp"`` needs the problem's geometry:
         :func:`mitlplan.team.plan.synthesize`).
@@ -895,7 +903,7 @@ def synthesize_team(
             outcome = run_stage("best_response", best_response, horizon=horizon)
         if strategy == "auto" and horizon is not None and outcome.run is None and not outcome.proven_infeasible:
             outcome = run_stage("centralized probe", _centralized_probe, horizon=horizon,
-                                max_states=_AUTO_PROBE_STATES)  # fmt: skip
+                                max_states=_AUTO_PROBE_STATES, max_seconds=_AUTO_PROBE_SECONDS)  # fmt: skip
         if horizon is not None and (strategy == "repair" or (strategy == "auto" and outcome.run is None
                                                             and not outcome.proven_infeasible)):  # fmt: skip
             seconds = None  # under auto, at most _AUTO_REPAIR_SECONDS and half of the time left (for the others)
