@@ -131,7 +131,7 @@ def explain_infeasible(problem: Problem, *, timeout: float | None = None) -> str
                          f"{problem.horizon} steps")  # fmt: skip
     out_of_time = []
     for i, a in enumerate(problem.agents):
-        left = None if timeout is None else timeout - (time.perf_counter() - clock.start)
+        left = clock.seconds_left()
         left = None if left is None else left / (len(problem.agents) - i)  # an equal share of the time left
         try:
             if left is not None and left <= 0:

@@ -89,19 +89,14 @@ def joint_response(model: TeamModel, automata, group: tuple[int, ...], runs: dic
     follow = follower_model(model, runs, group)
     true = FormulaAutomaton(ast.TRUE, scale=automata[0].scale)
     local = [automata[i] if i in group else true for i in range(model.n_agents)]
-    left = None if budget.max_states is None else max(0, budget.max_states - budget.states)
-    sub = Budget(max_states if left is None else min(max_states, left), budget.timeout)
-    sub.start = budget.start  # the caller's clock: its time limit holds inside
+    sub = budget.share(max_states)
     try:
         outcome = centralized(follow, local, horizon=horizon, budget=sub)
     except SearchBudgetExceeded:
         budget.check_time()  # the caller's time is up: say so; otherwise only this group's share ran out
         outcome = None
     finally:
-        budget.states += sub.states
-        budget.edges += sub.edges
-    if budget.max_states is not None and budget.states > budget.max_states:
-        budget.count_states(0)  # the caller's state budget is spent: raise as its own search would
+        budget.take_back(sub)
     if outcome is None or outcome.run is None:
         return None
     return {i: outcome.run.agent(i) for i in group}

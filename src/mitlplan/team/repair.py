@@ -41,7 +41,15 @@ from functools import lru_cache
 from ..automata.alternating import FormulaAutomaton
 from ..wts.search import Budget
 from .geometry import PostGeometry  # noqa: F401 - documented here, re-exported
-from .synthesis import SynthesisOutcome, TeamModel, _joint, _sorted_cells, consistency_violations, plan_agent
+from .synthesis import (
+    SynthesisOutcome,
+    TeamModel,
+    _joint,
+    _sorted_cells,
+    consistency_violations,
+    plan_agent,
+    reachable_cells,
+)
 
 _VIOLATION = 0.1  # the penalty of a violated transition beyond its miss distance (in cell sides)
 _REACH = 3  # a re-planned run stays within this many cell sides of the agent's current run, per axis
@@ -191,8 +199,6 @@ def repair(model, automata, *, horizon, budget, reach=None, max_rounds=None, sec
     >>> outcome.run.cells, outcome.stats["rounds"]
     (((0, 3), (1, 3), (2, 3), (3, 3)), 1)
     """
-    from .synthesis import reachable_cells
-
     t0 = time.perf_counter()
     n = model.n_agents
     reach = reach if reach is not None else reachable_cells(model, horizon, budget=budget)

@@ -767,13 +767,7 @@ def _centralized_probe(model, automata, *, horizon, budget, reach=None, max_stat
     """Step 4 with at most ``max_states`` of ``budget``'s states and ``max_seconds``: its answer when it finishes (a
     run or a proof of infeasibility), else no run (its states count in ``budget``; ``budget``'s own limits still
     raise)."""
-    left = None if budget.max_states is None else max(0, budget.max_states - budget.states)
-    timeout = budget.timeout
-    if max_seconds is not None:  # on the caller's clock, which starts at budget.start
-        until = time.perf_counter() - budget.start + max_seconds
-        timeout = until if timeout is None else min(timeout, until)
-    sub = Budget(max_states if left is None else min(max_states, left), timeout)
-    sub.start = budget.start  # the caller's clock: its time limit holds inside
+    sub = budget.share(max_states, max_seconds)
     try:
         outcome = centralized(model, automata, horizon=horizon, budget=sub, reach=reach)
     except SearchBudgetExceeded:
@@ -781,10 +775,7 @@ def _centralized_probe(model, automata, *, horizon, budget, reach=None, max_stat
         share = f"{max_states} states" + ("" if max_seconds is None else f" or {max_seconds:g} s")
         outcome = SynthesisOutcome(None, "centralized product (step 4)", stats={"stopped": share})
     finally:
-        budget.states += sub.states
-        budget.edges += sub.edges
-    if budget.max_states is not None and budget.states > budget.max_states:
-        budget.count_states(0)  # the caller's state budget is spent: raise as its own search would
+        budget.take_back(sub)
     return outcome
 STRATEGIES = ("auto", "paper", "prioritized", "best_response", "repair", "centralized", "milp")
 _AUTO_MILP_SECONDS = 10.0  # most seconds auto gives the integer program (it has no state budget to stop it)
@@ -908,9 +899,8 @@ def synthesize_team(
                                                             and not outcome.proven_infeasible)):  # fmt: skip
             seconds = None  # under auto, at most _AUTO_REPAIR_SECONDS and half of the time left (for the others)
             if strategy == "auto":
-                seconds = _AUTO_REPAIR_SECONDS
-                if budget.timeout is not None:
-                    seconds = min(seconds, (budget.timeout - (time.perf_counter() - budget.start)) / 2)
+                left = budget.seconds_left()
+                seconds = _AUTO_REPAIR_SECONDS if left is None else min(_AUTO_REPAIR_SECONDS, left / 2)
             outcome = run_stage("repair", repair, horizon=horizon, seconds=seconds)
         if horizon is not None and (strategy == "prioritized" or (strategy == "auto" and outcome.run is None
                                                                  and not outcome.proven_infeasible)):  # fmt: skip
@@ -924,9 +914,8 @@ def synthesize_team(
             # half of the time left at most (the product search still gets the rest), and _AUTO_MILP_SECONDS: on small
             # problems with many transitions on the boundary of Post's balls the program is solved many times, where
             # the product search answers in a fraction of a second
-            left = _AUTO_MILP_SECONDS
-            if budget.timeout is not None:
-                left = min(left, (budget.timeout - (t0 - budget.start)) / 2)
+            left = budget.seconds_left()
+            left = _AUTO_MILP_SECONDS if left is None else min(_AUTO_MILP_SECONDS, left / 2)
             try:
                 found = integer_program(left)
                 attempt = {"strategy": "milp", "found": found.run is not None,

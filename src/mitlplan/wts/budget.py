@@ -133,6 +133,83 @@ class Budget:
         """
         return self.timeout is not None and time.perf_counter() - self.start > self.timeout
 
+    def seconds_left(self) -> float | None:
+        """Seconds until ``timeout`` (negative once it has passed), or None without a time limit.
+
+        Returns
+        -------
+        float or None
+            The time left.
+
+        Examples
+        --------
+        >>> Budget(None, None).seconds_left() is None, Budget(None, -1).seconds_left() < 0
+        (True, True)
+        """
+        return None if self.timeout is None else self.timeout - (time.perf_counter() - self.start)
+
+    def share(self, max_states: int | None, max_seconds: float | None = None) -> Budget:
+        """A budget for part of this search: at most ``max_states`` of the states left and ``max_seconds`` from now,
+        within this budget's own limits and on its clock; hand it back with :meth:`take_back`.
+
+        Parameters
+        ----------
+        max_states : int or None
+            Most states of the share.
+        max_seconds : float, optional
+            Most seconds of the share.
+
+        Returns
+        -------
+        Budget
+            The share.
+
+        Examples
+        --------
+        >>> budget = Budget(100, None)
+        >>> budget.count_states(90)
+        >>> budget.share(50).max_states
+        10
+        """
+        left = None if self.max_states is None else max(0, self.max_states - self.states)
+        states = left if max_states is None else (max_states if left is None else min(max_states, left))
+        timeout = self.timeout
+        if max_seconds is not None:
+            until = time.perf_counter() - self.start + max_seconds
+            timeout = until if timeout is None else min(timeout, until)
+        sub = Budget(states, timeout)
+        sub.start = self.start
+        return sub
+
+    def take_back(self, sub: Budget) -> None:
+        """Count a :meth:`share`'s states and edges here, raising as this search would once ``max_states`` is spent.
+
+        Parameters
+        ----------
+        sub : Budget
+            The share.
+
+        Returns
+        -------
+        None
+
+        Raises
+        ------
+        SearchBudgetExceeded
+            When this budget's ``max_states`` is exceeded.
+
+        Examples
+        --------
+        >>> budget = Budget(100, None)
+        >>> sub = budget.share(20)
+        >>> sub.count_states(15); budget.take_back(sub); budget.states
+        15
+        """
+        self.states += sub.states
+        self.edges += sub.edges
+        if self.max_states is not None and self.states > self.max_states:
+            self.count_states(0)
+
     def check_time(self) -> None:
         """Raise :class:`SearchBudgetExceeded` once ``timeout`` seconds have passed (for work between states).
 
