@@ -242,6 +242,37 @@ def test_bad_budgets_are_rejected():
         find_accepting_run(T, parse_mitl("G true"), timeout=float("nan"))
 
 
+class _SlowChain:
+    """An unbounded chain of states whose every ``successors`` call takes 20 ms (as a high-degree agent's Post
+    can), and where ``goal`` never holds; it counts the calls."""
+
+    def __init__(self) -> None:
+        self.calls = 0
+
+    def initial_states(self):
+        return (0,)
+
+    def label(self, state) -> frozenset:
+        return frozenset()
+
+    def successors(self, state) -> list:
+        import time
+
+        self.calls += 1
+        time.sleep(0.02)
+        return [(state + 1, 1, None), (state + 2, 1, None)]
+
+
+@pytest.mark.parametrize("text", ["G F goal", "F goal"])
+def test_a_slow_system_is_stopped_at_its_timeout_not_hundreds_of_states_later(text):
+    """The searches look at the clock every 256 product states; the product also looks before each call of the
+    system's ``successors``, so a 0.1 s budget stops after a handful of 20 ms calls instead of 256 of them."""
+    system = _SlowChain()
+    with pytest.raises(SearchBudgetExceeded, match="timeout"):
+        search_accepting_run(system, parse_mitl(text), durations=[1], max_states=None, timeout=0.1)
+    assert 1 <= system.calls <= 30
+
+
 def test_exists_run_found_when_enumeration_finds_one():
     T = WTS(states=["a", "b"], initial=["a"], transitions=[("a", "b", 1), ("b", "a", 2), ("b", "b", 1)],
             labels={"b": {"p"}})

@@ -115,23 +115,6 @@ def test_the_explanation_of_infeasibility_keeps_to_its_time():
     assert synthesize(problem, strategy="centralized", timeout=60).message == full
 
 
-def test_the_explanation_of_an_infinite_horizon_checks_its_time_at_every_state():
-    """The lasso search checks its clock every 256 states; the agent-alone system checks it at every state too
-    (one state of a high-degree agent can have thousands of successors), so a passed deadline raises at once."""
-    import time
-
-    from mitlplan.errors import SearchBudgetExceeded
-    from mitlplan.team.explain import _AgentAlone
-
-    problem = parse_scenario(_data("two_agents")).problem()
-    model = problem.team_model()
-    places = [frozenset({c}) for c in model.initial]
-    alone = _AgentAlone(model, 0, places, deadline=time.perf_counter() + 3600)
-    assert alone.successors(model.initial[0])  # before its deadline: the moves of Post
-    with pytest.raises(SearchBudgetExceeded, match="time ran out"):
-        _AgentAlone(model, 0, places, deadline=time.perf_counter() - 1).successors(model.initial[0])
-
-
 def test_an_agent_without_a_next_cell_makes_the_problem_infeasible_not_a_crash():
     """r2's ball from cell 2 lies outside the strip (dt 2.5 overshoots), so no joint run has 2 steps."""
     data = {"name": "overshoot", "workspace": [[0, 6], [0, 1]],

@@ -8,7 +8,6 @@ over the neighbours' cells where that is cheap (``Problem.team_model(exact_neigh
 
 from __future__ import annotations
 
-import time
 from collections import Counter
 from typing import TYPE_CHECKING
 
@@ -26,10 +25,9 @@ _EXPLAIN_STATES = 200_000  # product states per agent for the "can it meet its f
 class _AgentAlone:
     """Agent ``i``'s abstraction with its neighbours anywhere in ``places`` (a transition system for lassos)."""
 
-    def __init__(self, model: TeamModel, i: int, places: list[frozenset], deadline: float | None = None) -> None:
+    def __init__(self, model: TeamModel, i: int, places: list[frozenset]) -> None:
         self.model, self.i = model, i
         self.specs = tuple(places[j] for j in model.neighbors[i])
-        self.deadline = deadline  # a time.perf_counter() value: successors past it raise SearchBudgetExceeded
 
     def initial_states(self):
         return (self.model.initial[self.i],)
@@ -38,10 +36,6 @@ class _AgentAlone:
         return self.model.label(self.i, cell)
 
     def successors(self, cell) -> list:
-        # checked here too: the lasso search checks its clock every 256 product states, and one state of a
-        # high-degree agent can have thousands of successors
-        if self.deadline is not None and time.perf_counter() > self.deadline:
-            raise SearchBudgetExceeded("the explanation's time ran out")
         return [(t, self.model.dt, None) for t in sorted(self.model.post(self.i, cell, self.specs), key=repr)]
 
 
@@ -143,8 +137,7 @@ def explain_infeasible(problem: Problem, *, timeout: float | None = None) -> str
                                         budget=Budget(_EXPLAIN_STATES, left)))  # fmt: skip
             else:
                 places = [agent[-1] for agent in steps]
-                deadline = None if left is None else time.perf_counter() + left
-                alone = search_accepting_run(_AgentAlone(model, i, places, deadline), a.formula,
+                alone = search_accepting_run(_AgentAlone(model, i, places), a.formula,
                                              durations=[model.dt], max_states=_EXPLAIN_STATES,
                                              timeout=left).run is not None  # fmt: skip
         except SearchBudgetExceeded:

@@ -365,6 +365,9 @@ class _Product:
         out = []
         moves = self._moves.get(s)
         if moves is None:  # per WTS state: (target, ticks, action, label), computed once
+            # the clock is looked at before each system's successors call: one call can be slow (a high-degree
+            # agent's Post has thousands of targets), while the searches look only every 256 product states
+            self.budget.check_time()
             moves = self._moves[s] = [(t, self.ticks(d), a, self.label(t)) for t, d, a in self.system.successors(s)]
         owed = node[2] if breakpoint else None
         steps = self._steps
