@@ -1,5 +1,5 @@
 """Automata for MITL: the exact on-the-fly engine (``alternating``) and explicit timed Büchi automata
-(``tba``, ``templates``, ``from_mitl``, ``product``, ``export``).
+(``tba``, ``templates``, ``from_mitl``, ``product``, ``explicit``, ``export``).
 
 The main names are also available here (``from mitlplan.automata import TBA, tba_from_mitl``), loaded on first
 use: the submodules import the search of :mod:`mitlplan.wts`, which itself uses ``alternating``.
@@ -17,7 +17,7 @@ _LAZY = {
     "tba_from_mitl": "from_mitl",
     "TBAProduct": "product", "make_product": "product", "search_accepting_run_tba": "product",
     "find_accepting_run_tba": "product", "accepts": "product", "word_as_wts": "product",
-    "ExplicitProduct": "product", "explore_product": "product", "product_to_dot": "product",
+    "ExplicitProduct": "explicit", "explore_product": "explicit", "product_to_dot": "explicit",
     "tba_to_dot": "export", "tba_to_tck": "export", "wts_tba_to_tck": "export", "tba_to_uppaal": "export",
     "wts_tba_to_uppaal": "export", "render_tba": "export",
 }  # fmt: skip

@@ -2,7 +2,7 @@
 
 All outputs are deterministic texts (golden-file tested).
 
-* **DOT**: :func:`tba_to_dot`; the product: :func:`mitlplan.automata.product.product_to_dot` (re-exported).
+* **DOT**: :func:`tba_to_dot`; the product: :func:`mitlplan.automata.explicit.product_to_dot` (re-exported).
 * **TChecker** ``.tck`` (https://github.com/ticktac-project/tchecker/wiki/TChecker-file-format):
   :func:`tba_to_tck` (the automaton alone) and :func:`wts_tba_to_tck` (a WTS encoded as a timed automaton in
   parallel with the TBA). Accepting locations carry the label ``accepting``, so
@@ -34,7 +34,7 @@ from xml.sax.saxutils import escape
 from ..errors import AutomatonError
 from ..exact import common_denominator
 from ..wts.wts import WTS
-from .product import product_to_dot
+from .explicit import product_to_dot
 from .tba import IDENTIFIER, TBA, ClockAtom, label_holds
 
 __all__ = [

@@ -8,7 +8,7 @@ is the projection of a run of the product ``T_p`` (Def. product_TS): at every st
 Strategies (every one ends with the exact consistency check; ``auto`` is the default):
 
 * ``paper`` -- steps 1-3: accepting runs of each agent's Büchi WTS, enumerated best first, joined in order of
-  total cost and checked for consistency; on failure, step 4.
+  total cost and checked for consistency (:mod:`mitlplan.team.individual_runs`); on failure, step 4.
 * ``best_response`` -- beyond the paper: from the individual runs, every agent in turn re-plans against its
   neighbours' current runs (its own transitions exact), or, when it has no such run, together with one neighbour
   (:mod:`mitlplan.team.groups`); a round without change is a fixed point, which is a consistent joint run; on
@@ -16,7 +16,7 @@ Strategies (every one ends with the exact consistency check; ``auto`` is the def
 * ``prioritized`` -- beyond the paper: agents are planned one after another, each against the runs already
   fixed (exactly) and the over-approximated reachable cells of the others, with the constraint that every fixed
   neighbour's transitions stay valid; then conflicts are repaired by re-planning one agent at a time against all
-  the others; on failure, step 4.
+  the others (:mod:`mitlplan.team.prioritized`); on failure, step 4.
 * ``repair`` -- beyond the paper: from the drift run (every agent where its neighbours' coupling takes it), every
   agent in turn takes its accepting run that violates the fewest and least transitions of its own and of its
   neighbours, with the weights of violations that persist raised at local minima (:mod:`mitlplan.team.repair`);
@@ -553,208 +553,8 @@ class SynthesisOutcome:
     stats: dict = field(default_factory=dict)
 
 
-def _combinations_by_cost(lists: list[list[tuple[int, tuple]]], limit: int):
-    """Index vectors into ``lists`` in order of total cost (best first), at most ``limit`` of them."""
-    if any(not lst for lst in lists):
-        return
-    start = tuple(0 for _ in lists)
-    heap = [(sum(lst[0][0] for lst in lists), start)]
-    seen = {start}
-    produced = 0
-    while heap and produced < limit:
-        cost, idx = heapq.heappop(heap)
-        produced += 1
-        yield idx
-        for a in range(len(lists)):
-            if idx[a] + 1 < len(lists[a]):
-                nxt = idx[:a] + (idx[a] + 1,) + idx[a + 1 :]
-                if nxt not in seen:
-                    seen.add(nxt)
-                    new_cost = cost - lists[a][idx[a]][0] + lists[a][idx[a] + 1][0]
-                    heapq.heappush(heap, (new_cost, nxt))
-
-
 def _joint(runs: Sequence[tuple]) -> JointRun:
     return JointRun(tuple(zip(*runs, strict=True)))
-
-
-def paper_steps(model, automata, *, horizon, budget, runs_per_agent=20, max_combinations=2000,
-                reach=None) -> SynthesisOutcome:
-    """Steps 1-3: individual accepting runs (best first) joined and checked for consistency.
-
-    Parameters
-    ----------
-    model : TeamModel
-        The model.
-    automata : sequence of FormulaAutomaton
-        One per agent.
-    horizon : int
-        The number of steps.
-    budget : Budget
-        The search budget.
-    runs_per_agent : int, optional
-        Individual runs per agent (default 20).
-    max_combinations : int, optional
-        Combinations checked (default 2000).
-    reach : list, optional
-        Precomputed :func:`reachable_cells`.
-
-    Returns
-    -------
-    SynthesisOutcome
-        The consistent combination found, if any.
-
-    Raises
-    ------
-    SearchBudgetExceeded
-        When the budget is exceeded.
-
-    Examples
-    --------
-    >>> line = lambda i, c, specs: frozenset(x for x in (c - 1, c, c + 1) if 0 <= x <= 3)
-    >>> goal = lambda i, c: frozenset({"goal"}) if c == 3 else frozenset()
-    >>> model = TeamModel(("a", "b"), ((1,), (0,)), (0, 3), Fraction(1), line, goal)
-    >>> from mitlplan import parse_mitl
-    >>> automata = [FormulaAutomaton(parse_mitl(f), scale=1) for f in ("F[0,3] goal", "G goal")]
-    >>> outcome = paper_steps(model, automata, horizon=3, budget=Budget(None, None))
-    >>> outcome.method, outcome.run.agent(0)
-    ('paper steps 1-3 (individual runs, consistency check)', (0, 1, 2, 3))
-    """
-    reach = reach if reach is not None else reachable_cells(model, horizon, budget=budget)
-    from .centralized import _cost_to_go  # (it builds on this module)
-
-    lists = []
-    for i, aut in enumerate(automata):
-        moves = _PLAIN_MOVES * sum(len(cells) for cells in reach[i])
-        runs = plan_agent(model, i, aut, horizon=horizon, reach=reach, count=runs_per_agent, budget=budget,
-                          give_up_after=moves)  # fmt: skip
-        if runs is None:  # a long enumeration: again in A* order with the agent's exact cost-to-go
-            estimate = _cost_to_go(model, i, aut, horizon=horizon, reach=reach, budget=budget)
-            runs = plan_agent(model, i, aut, horizon=horizon, reach=reach, count=runs_per_agent, budget=budget,
-                              estimate=estimate)  # fmt: skip
-        lists.append(runs)
-    stats = {"runs_per_agent": [len(lst) for lst in lists], "combinations_checked": 0}
-    for idx in _combinations_by_cost(lists, max_combinations):
-        stats["combinations_checked"] += 1
-        run = _joint([lists[a][idx[a]][1] for a in range(len(lists))])
-        if not consistency_violations(model, run):
-            return SynthesisOutcome(run, "paper steps 1-3 (individual runs, consistency check)", stats=stats)
-    empty = [model.names[a] for a, lst in enumerate(lists) if not lst]
-    stats["agents_without_runs"] = empty
-    # an agent without an individual run even over-approximated: nothing can satisfy it
-    return SynthesisOutcome(None, "paper steps 1-3", proven_infeasible=bool(empty), stats=stats)
-
-
-# moves per reachable (cell, step) of the agent that steps 1-2's enumeration by cost alone may generate before the
-# agent's exact cost-to-go is computed (a backward pass over all those pairs, vectorised) and the enumeration
-# restarts in A* order: long enumerations over large over-approximated Posts (the paper's example) gain, short
-# ones (most agents) do not pay for the estimate
-_PLAIN_MOVES = 20
-
-
-def _prioritized_once(model, automata, *, horizon, budget, reach, order, max_rounds, stats):
-    n = model.n_agents
-    fixed: dict[int, tuple] = {}
-    for a in order:
-        runs = plan_agent(model, a, automata[a], horizon=horizon, fixed=fixed, reach=reach, budget=budget)
-        stats["replans"] += 1
-        if not runs:
-            # fall back to the agent's individual run; the conflicts are repaired below
-            runs = plan_agent(model, a, automata[a], horizon=horizon, reach=reach, budget=budget)
-            if not runs:
-                return None, True
-        fixed[a] = runs[0][1]
-    violations = consistency_violations(model, _joint([fixed[a] for a in range(n)]))
-    for _ in range(max_rounds):
-        if not violations:
-            break
-        stats["rounds"] += 1
-        counts: dict[int, int] = {}
-        for v in violations:
-            for a in (v.agent, *model.neighbors[v.agent]):
-                counts[a] = counts.get(a, 0) + 1
-        improved = False
-        for a in sorted(counts, key=lambda b: -counts[b]):
-            others = {b: fixed[b] for b in range(n) if b != a}
-            runs = plan_agent(model, a, automata[a], horizon=horizon, fixed=others, reach=reach, budget=budget)
-            stats["replans"] += 1
-            if runs:
-                fixed[a] = runs[0][1]
-                violations = consistency_violations(model, _joint([fixed[b] for b in range(n)]))
-                improved = True
-                break
-        if not improved:
-            break
-    if violations:
-        return None, False
-    return _joint([fixed[a] for a in range(n)]), False
-
-
-def prioritized(model, automata, *, horizon, budget, orders=None, max_rounds=None, reach=None) -> SynthesisOutcome:
-    """Sequential planning against fixed runs, then conflict repair by re-planning one agent at a time.
-
-    Agents are planned one after another, each against the runs fixed so far (exactly) and the reachable cells of
-    the others (over-approximated), keeping every fixed neighbour's transitions valid. Orders tried: fewest
-    neighbours first (the best connected agent is planned last, when all its neighbours are known), then the
-    reverse, then index order. An agent with no run even over-approximated proves the problem infeasible.
-
-    Parameters
-    ----------
-    model : TeamModel
-        The model.
-    automata : sequence of FormulaAutomaton
-        One per agent.
-    horizon : int
-        The number of steps.
-    budget : Budget
-        The search budget.
-    orders : sequence, optional
-        Agent orders to try (default as described).
-    max_rounds : int, optional
-        Conflict-repair rounds per order.
-    reach : list, optional
-        Precomputed :func:`reachable_cells`.
-
-    Returns
-    -------
-    SynthesisOutcome
-        The run found, or ``proven_infeasible``.
-
-    Raises
-    ------
-    SearchBudgetExceeded
-        When the budget is exceeded.
-
-    Examples
-    --------
-    >>> line = lambda i, c, specs: frozenset(x for x in (c - 1, c, c + 1) if 0 <= x <= 3)
-    >>> goal = lambda i, c: frozenset({"goal"}) if c == 3 else frozenset()
-    >>> model = TeamModel(("a", "b"), ((1,), (0,)), (0, 3), Fraction(1), line, goal)
-    >>> from mitlplan import parse_mitl
-    >>> automata = [FormulaAutomaton(parse_mitl(f), scale=1) for f in ("F[0,3] goal", "G goal")]
-    >>> outcome = prioritized(model, automata, horizon=3, budget=Budget(None, None))
-    >>> outcome.run.cells, outcome.stats["orders_tried"]
-    (((0, 3), (1, 3), (2, 3), (3, 3)), [['a', 'b']])
-    """
-    n = model.n_agents
-    reach = reach if reach is not None else reachable_cells(model, horizon, budget=budget)
-    if orders is None:
-        by_degree = sorted(range(n), key=lambda a: (len(model.neighbors[a]), a))
-        orders = []
-        for order in (by_degree, by_degree[::-1], list(range(n))):
-            if order not in orders:
-                orders.append(order)
-    max_rounds = 2 * n if max_rounds is None else max_rounds
-    stats = {"orders_tried": [], "replans": 0, "rounds": 0}
-    for order in orders:
-        stats["orders_tried"].append([model.names[a] for a in order])
-        run, infeasible = _prioritized_once(model, automata, horizon=horizon, budget=budget, reach=reach,
-                                            order=order, max_rounds=max_rounds, stats=stats)  # fmt: skip
-        if infeasible:
-            return SynthesisOutcome(None, "prioritized", proven_infeasible=True, stats=stats)
-        if run is not None:
-            return SynthesisOutcome(run, "prioritized planning with conflict repair", stats=stats)
-    return SynthesisOutcome(None, "prioritized planning with conflict repair", stats=stats)
 
 
 _AUTO_REPAIR_SECONDS = 30  # auto: most seconds for strategy repair (checked between its rounds)
@@ -941,4 +741,6 @@ def synthesize_team(
 # the names above
 from .centralized import _JointProduct, centralized  # noqa: E402, F401
 from .groups import best_response, joint_response  # noqa: E402, F401 - re-exported
+from .individual_runs import paper_steps  # noqa: E402, F401 - re-exported
+from .prioritized import prioritized  # noqa: E402, F401 - re-exported
 from .repair import repair  # noqa: E402
