@@ -132,3 +132,34 @@ def test_a_path_that_cuts_a_corner_of_the_workspace_fails():
     assert res.failures(["x", "y"]) == [f"step 0: agent x leaves the workspace (near t = {res.exits[0][2]:.4g})"]
     res = simulate(system, dec, [(a, c), (c, c)], [[2.5, 0.5], [0.5, 0.5]], lam=0.5, dt=1)
     assert res.ok and res.exits == ()
+
+
+def test_a_start_outside_the_invariant_set_is_not_certified():
+    """Theorem 1 keeps ``||D^T x||`` within ``R`` only from a start within it: the certificate checks the start."""
+    dec = decompose([(0, 40), (0, 1)], [Region([(39, 40), (0, 1)], {"goal"})], dmax=DMAX)
+    x0 = np.array([[0.5, 0.5], [0.6, 0.5], [39.5, 0.5]])  # ||D^T x0|| = sqrt(0.1^2 + 38.9^2) > R = 30
+    rng = np.random.default_rng(3)
+    plan = random_plan(rng, dec, SYS, [dec.cell_at(p) for p in x0], 1, LAM, DT)
+    res = simulate(SYS, dec, plan, x0, lam=LAM, dt=DT, R=R, bound="edge_laplacian")
+    assert not res.certified
+    assert [c.name for c in res.certificate.violated] == ["start disagreement"]
+    assert "||D^T x0|| = 38.9001 > R = 30" in str(res.certificate)
+    inside = simulate(SYS, dec, plan, x0, lam=LAM, dt=DT, R=40, bound="edge_laplacian")
+    assert "start disagreement" in [c.name for c in inside.certificate.conditions]
+    assert "start disagreement" not in [c.name for c in inside.certificate.violated]
+
+    from mitlplan.errors import ScenarioError
+    from mitlplan.team.plan import Problem
+
+    options = dict(starts=[tuple(p) for p in x0], services=[{"goal"}] * 3, formulas=["F[0,1] goal"] * 3, lam=LAM,
+                   dt=DT, horizon=int(1 / Fraction(DT)) + 1, mode="certified", bound="edge_laplacian")  # fmt: skip
+    with pytest.raises(ScenarioError, match="start disagreement: \\|\\|D\\^T x0\\|\\| = 38.9001 > R = 30"):
+        Problem.build(SYS, dec, R=30, **options)
+    wider = Problem.build(SYS, dec, R=40, **{**options, "mode": "practical"}).parameter_report()
+    assert "start disagreement" not in [c.name for c in wider.violated]  # (R = 40 needs smaller cells, though)
+
+
+def test_check_parameters_reads_the_start():
+    with pytest.raises(ValueError, match=r"x0 must be finite positions of shape \(3, 2\), got shape \(2, 2\)"):
+        check_parameters(SYS, R=R, lam=LAM, x0=[[0, 0], [1, 1]])
+    assert check_parameters(SYS, R=R, lam=LAM, x0=np.zeros((3, 2))).conditions[-1].ok

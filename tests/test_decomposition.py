@@ -95,6 +95,44 @@ def test_polygon_workspace():
     assert d.cell(d.cell_at((0.1, 3.8))).geometry.covers(Point(0.1, 3.8))
 
 
+_NOTCHED = [
+    Polygon([(0, 0), (2, 0), (2, 1), (1, 1), (1, 2), (0, 2)]),  # an L: its inner edges run along grid lines
+    Polygon([(0, 0), (10, 0), (10, 10), (0, 10)], [[(4, 4), (6, 4), (6, 6), (4, 6)]]),  # a hole on grid lines
+    Polygon([(0, 0), (4, 0), (4, 4), (3, 4), (3, 1), (1, 1), (1, 4), (0, 4)]),  # a U
+]
+
+
+@given(st.sampled_from(_NOTCHED), st.integers(0, 10**6), st.sampled_from([None, 0, 1]))
+def test_every_boundary_point_of_a_polygonal_workspace_is_in_a_cell(ws, t, ring):
+    """Points on a polygonal workspace's boundary along grid lines, where the half-open rule's box lies outside
+    the workspace, belong to a cell of the box on the other side; ``find_cell`` and ``cells_at`` agree."""
+    d = decompose(ws, [], cell_size=1)
+    rings = [ws.exterior, *ws.interiors]
+    line = rings[0 if ring is None else ring % len(rings)]
+    point = line.interpolate(t / 10**6, normalized=True)
+    p = (round(point.x, 6), round(point.y, 6))  # grid lines and corners are hit exactly
+    found = d.find_cell(p)
+    assert found is not None, p
+    assert d.cell(found).geometry.distance(Point(p)) <= 1e-9
+    assert d.cells_at([p]).tolist() == [found]
+
+
+def test_boundary_points_along_grid_lines_of_an_l_shaped_workspace():
+    d = decompose(_NOTCHED[0], [], cell_size=1)
+    assert [d.find_cell(p) for p in [(1.5, 1.0), (1.0, 1.5), (1.0, 1.0), (0.5, 2.0), (2.0, 0.5)]] == [2, 1, 0, 1, 2]
+    assert d.cells_at([(1.5, 1.0), (1.0, 1.5), (1.5, 1.5)]).tolist() == [2, 1, -1]  # the last: outside the L
+    assert d.find_cell((1.5, 1.5)) is None
+
+
+def test_cells_at_rejects_points_of_the_wrong_dimension():
+    d = decompose([(0, 4), (0, 2)], cell_size=1)
+    with pytest.raises(GeometryError, match=r"shape \(m, 2\), got shape \(1, 4\)"):
+        d.cells_at([[0.5, 0.5, 3.5, 1.5]])
+    with pytest.raises(GeometryError, match=r"shape \(m, 2\), got shape \(3,\)"):
+        d.cells_at([0.5, 0.5, 1.0])
+    assert d.cells_at([]).tolist() == []
+
+
 def test_neighbors_are_symmetric_and_touch(dec):
     rng = np.random.default_rng(3)
     for c in rng.choice(dec.n_cells, 40, replace=False):
@@ -206,6 +244,8 @@ def test_grid_from_dmax_is_coarsest_square_grid():
         ([(0, 4), (0, 4)], [], {"cell_size": 2, "dmax": 1}, "diameter"),
         ([(0, 4), (0, 4)], [], {"cell_size": 1e-5}, "max_cells"),
         ([(4, 0), (0, 4)], [], {"cell_size": 1}, "lo < hi"),
+        ([(0, 4), (0, 4)], [], {"dmax": [0.5]}, r"dmax must be a finite number > 0, got \[0.5\]"),
+        ([(0, 4), (0, 4)], [], {"dmax": "x"}, "dmax must be a finite number > 0, got 'x'"),
     ],
 )
 def test_errors(ws, regions, kw, match):

@@ -256,7 +256,10 @@ def decompose(workspace: object, regions: Iterable[Region] = (), *, dmax: object
     if dmax is not None:
         if isinstance(dmax, bool):
             raise GeometryError(f"dmax must be a number > 0, got {dmax!r}")
-        d = float(dmax)  # type: ignore[arg-type]
+        try:
+            d = float(dmax)  # type: ignore[arg-type]
+        except (TypeError, ValueError):
+            raise GeometryError(f"dmax must be a finite number > 0, got {dmax!r}") from None
         if not math.isfinite(d) or d <= 0:
             raise GeometryError(f"dmax must be a finite number > 0, got {dmax!r}")
     ws_poly, ws_iv = _as_geometry(workspace, "workspace")

@@ -14,9 +14,11 @@ Cell ids run over the grid boxes in C order (last axis fastest) and, within a bo
 
 Boundary rule (every point of the workspace is in exactly one cell): a point belongs to the grid box given by the
 half-open rule above, and within that box to the first piece whose closure contains it (in 2-D regions before the
-background; in other dimensions the first sub-box in C order, the lower one along each axis). Pieces are convex
-when the regions are convex; the guarantees of the abstraction only need the cell's reference point ``centre``
-to lie inside the cell and its diameter to be ``<= d_max``, both of which always hold.
+background; in other dimensions the first sub-box in C order, the lower one along each axis). A point of a
+polygonal workspace's boundary that runs along a grid line can have no piece in that box (the box lies outside
+there): it belongs to the first, in C order, of the other grid boxes whose closure contains it that has one.
+Pieces are convex when the regions are convex; the guarantees of the abstraction only need the cell's reference
+point ``centre`` to lie inside the cell and its diameter to be ``<= d_max``, both of which always hold.
 
 Workspaces: a box in ``R^n`` or a polygon in ``R^2``; regions: polygons in ``R^2``, boxes in any dimension.
 Lookups use grid arithmetic, so building is ``O(boxes)`` numpy work plus shapely work on the boundary boxes only.
@@ -24,6 +26,7 @@ Lookups use grid arithmetic, so building is ``O(boxes)`` numpy work plus shapely
 
 from __future__ import annotations
 
+import itertools
 import math
 from collections.abc import Iterable, Iterator, Mapping, Sequence
 from dataclasses import dataclass, field
@@ -544,6 +547,17 @@ class Decomposition(BallQueries):
         b = self._box_of(p)
         if b is None:
             return None
+        found = self._in_box(b, p)
+        if found is None:  # on a grid line along the boundary of a polygonal workspace: the box on the other side
+            for other in self._boxes_touching(p):
+                if other != b:
+                    found = self._in_box(other, p)
+                    if found is not None:
+                        break
+        return found
+
+    def _in_box(self, b: int, p: np.ndarray) -> int | None:
+        """The first cell of grid box ``b`` whose closure contains ``p`` (then within ``1e-9 h``), or None."""
         start, count = int(self.box_start[b]), int(self.box_count[b])
         if count == 0:
             return None
@@ -557,6 +571,20 @@ class Decomposition(BallQueries):
             if self._piece_contains(c, p, tol):
                 return c
         return None
+
+    def _boxes_touching(self, p: np.ndarray) -> list[int]:
+        """The grid boxes whose closure contains ``p`` (within ``1e-9`` of a box side), in C order."""
+        per_axis = []
+        for a in range(self.dim):
+            t = (float(p[a]) - self.lo[a]) / self.h[a]
+            k = min(max(int(math.floor(t)), 0), self.shape[a] - 1)
+            near = {k}
+            if t - k <= 1e-9 and k > 0:
+                near.add(k - 1)
+            if k + 1 - t <= 1e-9 and k + 1 < self.shape[a]:
+                near.add(k + 1)
+            per_axis.append(sorted(near))
+        return [int(np.ravel_multi_index(idx, self.shape)) for idx in itertools.product(*per_axis)]
 
     def cell_at(self, point: Sequence[float]) -> int:
         """The id of the cell containing ``point`` (boundary rule in the module docstring); error outside.
@@ -609,7 +637,11 @@ class Decomposition(BallQueries):
         >>> decompose([(0, 4), (0, 2)], cell_size=1).cells_at([[0.5, 0.5], [9, 9], [3.5, 1.5]]).tolist()
         [0, -1, 7]
         """
-        pts = np.asarray(points, dtype=float).reshape(-1, self.dim)
+        pts = np.asarray(points, dtype=float)
+        if pts.size == 0:
+            return np.zeros(0, dtype=np.int64)
+        if pts.ndim != 2 or pts.shape[1] != self.dim:
+            raise GeometryError(f"points must be an array of shape (m, {self.dim}), got shape {pts.shape}")
         lo, hi, h = np.array(self.lo), np.array(self.hi), np.array(self.h)
         inside = np.all((pts >= lo) & (pts <= hi), axis=1)
         idx = np.floor((pts - lo) / h).astype(np.int64)
@@ -618,7 +650,11 @@ class Decomposition(BallQueries):
         out = np.where(inside, self.box_start[boxes], -1)
         counts = np.where(inside, self.box_count[boxes], 0)
         out = np.where(counts == 0, -1, out)
-        special = np.flatnonzero((counts > 1) | np.isin(out, list(self.pieces.keys())))
+        # an empty box: a point on one of its sides may be in the box on the other side (a polygonal workspace)
+        frac = (pts - lo) / h - idx
+        on_side = np.any((frac <= 1e-9) | (frac >= 1 - 1e-9), axis=1)
+        special = np.flatnonzero((counts > 1) | np.isin(out, list(self.pieces.keys())) | (inside & (counts == 0)
+                                                                                          & on_side))  # fmt: skip
         for k in special:
             found = self.find_cell(pts[k])
             out[k] = -1 if found is None else found

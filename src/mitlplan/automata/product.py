@@ -677,5 +677,14 @@ def accepts(tba: TBA, word: TimedWord, *, caps: str = "clock") -> bool:
         return search_accepting_run_tba(system, tba, max_states=None, caps=caps).run is not None
 
 
-# the explicit product is built on make_product: re-exported from here
-from .explicit import ExplicitProduct, explore_product, product_to_dot  # noqa: E402, F401
+_MOVED = ("ExplicitProduct", "explore_product", "product_to_dot")  # to mitlplan.automata.explicit
+
+
+def __getattr__(name: str):
+    """The stored explicit product's names, still importable from here (loaded on first use: that module imports
+    this one)."""
+    if name in _MOVED:
+        from . import explicit
+
+        return getattr(explicit, name)
+    raise AttributeError(f"module {__name__!r} has no attribute {name!r}")

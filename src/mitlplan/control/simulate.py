@@ -292,7 +292,8 @@ def simulate(system: CoupledSystem, decomposition: Decomposition, joint_cells: S
              atol: float = 1e-12, progress=None, transitions: str = "paper") -> SimulationResult:
     """Simulate the plan ``joint_cells`` (``H+1`` tuples of cells, ``joint_cells[0]`` the start) from ``x0``.
 
-    ``R`` (optional) attaches :func:`check_parameters` for ``(R, lam, max cell diameter, dt)`` as ``.certificate``.
+    ``R`` (optional) attaches :func:`check_parameters` for ``(R, lam, max cell diameter, dt)`` and the start ``x0``
+    as ``.certificate``.
     ``saturate`` (``method="ivp"`` only) clips the input to ``|v_i| <= v_max``, as a real actuator would.
 
     Parameters
@@ -395,7 +396,8 @@ def simulate(system: CoupledSystem, decomposition: Decomposition, joint_cells: S
         samples.append(x.copy())
     cert = None
     if R is not None:
-        cert = check_parameters(system, R=R, lam=lam_f, dmax=decomposition.max_diameter, dt=h, bound=bound)
+        cert = check_parameters(system, R=R, lam=lam_f, dmax=decomposition.max_diameter, dt=h, bound=bound,
+                                x0=samples[0])  # fmt: skip
     return _result(system, decomposition, plan, h, ts, xs, vs, samples, method, laws=tuple(laws_all),
                    certificate=cert)  # fmt: skip
 

@@ -21,6 +21,8 @@ import math
 from dataclasses import dataclass
 from fractions import Fraction
 
+import numpy as np
+
 from ..errors import MitlplanError
 from ..exact import format_fraction, to_fraction
 from .coupled import CoupledSystem
@@ -534,11 +536,13 @@ class ParameterReport:
 
 
 def check_parameters(system: CoupledSystem, *, R: object, lam: object, dmax: object = None, dt: object = None,
-                     bound: str = "theorem1", lipschitz: str = "derived") -> ParameterReport:
+                     bound: str = "theorem1", lipschitz: str = "derived", x0: object = None) -> ParameterReport:
     """Whether ``(R, lam, dmax, dt)`` satisfy the sufficient conditions, by how much, and the admissible ranges.
 
     Never raises for out-of-range values of ``R``, ``dmax`` or ``dt``: they are reported as violated conditions.
-    ``dmax`` and ``dt`` may be omitted (then only what can be checked is).
+    ``dmax`` and ``dt`` may be omitted (then only what can be checked is). With the start ``x0``, also whether it lies
+    in the invariant set ``||D^T x0|| <= R`` that the guarantees assume (Theorem 1 keeps the disagreement there
+    only from a start inside it).
 
     Parameters
     ----------
@@ -556,6 +560,8 @@ def check_parameters(system: CoupledSystem, *, R: object, lam: object, dmax: obj
         ``"theorem1"`` (default) or ``"edge_laplacian"``.
     lipschitz : str, optional
         ``"derived"`` (default) or ``"paper"``.
+    x0 : array_like, optional
+        The agents' start positions, shape ``(N, dim)``.
 
     Returns
     -------
@@ -565,7 +571,8 @@ def check_parameters(system: CoupledSystem, *, R: object, lam: object, dmax: obj
     Raises
     ------
     ParameterError
-        For non-positive ``R``, ``dmax`` or ``dt``, ``lam`` outside ``[0, 1)``, non-numbers or unknown choices.
+        For non-positive ``R``, ``dmax`` or ``dt``, ``lam`` outside ``[0, 1)``, non-numbers, unknown choices or an
+        ``x0`` of the wrong shape.
 
     Examples
     --------
@@ -573,6 +580,9 @@ def check_parameters(system: CoupledSystem, *, R: object, lam: object, dmax: obj
     >>> rep = check_parameters(CoupledSystem(3, [(0, 1), (1, 2)], v_max=10), R=10, lam=0, dt=0.2)
     >>> rep.ok, [c.name for c in rep.violated]
     (False, ['boundedness radius', 'time step'])
+    >>> rep = check_parameters(CoupledSystem(2, [(0, 1)], v_max=1), R=3, lam=0, x0=[[0, 0], [4, 0]])
+    >>> print(rep.conditions[-1])
+      [VIOLATED] start disagreement: ||D^T x0|| = 4 > R = 3 (the start is outside the invariant set)
     """
     if not isinstance(system, CoupledSystem):
         raise TypeError(f"system must be a CoupledSystem, got {type(system).__name__}")
@@ -588,6 +598,16 @@ def check_parameters(system: CoupledSystem, *, R: object, lam: object, dmax: obj
     h = None if dt is None else to_fraction(dt, what="dt")
     if h is not None and h <= 0:
         raise ParameterError(f"dt must be > 0, got {dt!r}")
+    start = None
+    if x0 is not None:
+        try:
+            start = np.asarray(x0, dtype=float)
+        except (TypeError, ValueError):
+            raise ParameterError(f"x0 must be the agents' positions, shape ({system.n_agents}, {system.dim})"
+                                 f", got {x0!r}") from None  # fmt: skip
+        if start.shape != (system.n_agents, system.dim) or not np.all(np.isfinite(start)):
+            raise ParameterError(f"x0 must be finite positions of shape ({system.n_agents}, {system.dim}), got "
+                                 f"shape {start.shape}")  # fmt: skip
     v = system.v_max
     b = _bounds_unchecked(system, r, lam_f, bound, lipschitz)
     r_min = b.R_min
@@ -633,6 +653,13 @@ def check_parameters(system: CoupledSystem, *, R: object, lam: object, dmax: obj
         conds.append(Condition("time step", ok_t, det))
         if d is not None:
             direct = b.direct_input_bound(d, h)
+    if start is not None:
+        spread = float(np.linalg.norm(system.disagreement(start)))
+        ok_x = spread <= r * (1 + 1e-12)
+        det = f"||D^T x0|| = {spread:.6g} {'<=' if ok_x else '>'} R = {r:.6g}"
+        if not ok_x:
+            det += " (the start is outside the invariant set)"
+        conds.append(Condition("start disagreement", ok_x, det))
     at_min = _bounds_unchecked(system, r_min, lam_f, bound, lipschitz).dmax_max
     report = ParameterReport(
         ok=all(c.ok for c in conds), conditions=tuple(conds), bound=bound, lipschitz=lipschitz, R=r, R_min=r_min,

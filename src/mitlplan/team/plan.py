@@ -318,7 +318,8 @@ class Problem:
         return tuple(self.decomposition.cell_at(a.start) for a in self.agents)
 
     def parameter_report(self) -> ParameterReport | None:
-        """The parameter check for ``(R, lam, max cell diameter, dt)``, or None when ``R`` is not given.
+        """The parameter check for ``(R, lam, max cell diameter, dt)`` and the agents' starts, or None when ``R`` is
+        not given.
 
         Also None with ``transitions="flow"``: the conditions certify the paper's transitions only.
 
@@ -344,7 +345,7 @@ class Problem:
         if self.R is None or self.transitions != "paper":
             return None
         return check_parameters(self.system, R=self.R, lam=self.lam, dmax=self.decomposition.max_diameter,
-                                dt=self.dt, bound=self.bound)  # fmt: skip
+                                dt=self.dt, bound=self.bound, x0=[a.start for a in self.agents])  # fmt: skip
 
     def abstractions(self) -> tuple[AgentAbstraction, ...]:
         """One :class:`AgentAbstraction` per agent (restricted to its services).

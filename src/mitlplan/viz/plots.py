@@ -642,16 +642,26 @@ def plot_reach(plan, ax=None, *, agents=None, reach=None, horizon: int | None = 
     return fig
 
 
-# the timing and input figures live in their own module; imported here, once the helpers they use exist
-from .timing import Obligation, obligations, plot_inputs, plot_timing  # noqa: E402, F401 - re-exported
+# the timing and input figures live in their own module, which imports the helpers above: their names are
+# available here too, loaded on first use (an import at the top of either module would be a cycle)
+_TIMING = ("Obligation", "obligations", "plot_inputs", "plot_timing")
+
+
+def __getattr__(name: str):
+    if name in _TIMING:
+        from . import timing
+
+        return getattr(timing, name)
+    raise AttributeError(f"module {__name__!r} has no attribute {name!r}")
+
 
 # --------------------------------------------------------------------------------------------- dispatch
 _PLOTTERS = {
     "plan": plot_plan,
     "workspace": plot_workspace,
     "reach": plot_reach,
-    "timing": plot_timing,
-    "inputs": plot_inputs,
+    "timing": "plot_timing",
+    "inputs": "plot_inputs",
 }
 
 
@@ -692,6 +702,10 @@ def plot_team_plan(plan, kind: str = "plan", ax=None, **kwargs):
         plotter = _PLOTTERS[kind]
     except KeyError:
         raise ValueError(f"kind must be one of {', '.join(map(repr, KINDS))}, got {kind!r}") from None
+    if isinstance(plotter, str):
+        from . import timing
+
+        plotter = getattr(timing, plotter)
     return plotter(plan, ax, **kwargs)
 
 
