@@ -159,3 +159,17 @@ def test_plan_reports_an_exhausted_budget_as_an_outcome(tmp_path, capsys):
     assert data["status"] == "budget_exhausted"
     assert data["stats"]["product_states"] >= 1
     assert "max_states=1" in data["reason"]
+
+
+def test_out_must_be_a_folder_and_is_checked_before_solving(tmp_path, capsys):
+    from mitlplan.cli import main
+
+    afile = tmp_path / "afile"
+    afile.write_text("x", encoding="utf-8")
+    for argv in (["solve", "src/mitlplan/examples/paper_acc2017.yaml", "--out", str(afile)],
+                 ["demo", "--out", str(afile), "--quiet"]):  # fmt: skip
+        assert main(argv) == 2
+        captured = capsys.readouterr()
+        assert f"--out {afile}: is a file; give a folder (it is created if missing)" in captured.err
+        assert "status:" not in captured.out  # nothing was solved
+    assert afile.read_text(encoding="utf-8") == "x"

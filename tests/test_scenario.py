@@ -58,8 +58,14 @@ def test_bad_dt(base, dt, why):
 
 
 def test_unknown_agent_in_edges(base):
-    base["edges"] = [["r1", "r9"]]
-    with pytest.raises(ScenarioError, match=r"edges\[0\] names 'r9', which is not an agent \(r1, r2\)"):
+    base["edges"] = [["r1", "r2"], ["r1", "r9"]]
+    with pytest.raises(ScenarioError, match=r"\n  edges\.1: names 'r9', which is not an agent \(r1, r2\)$"):
+        parse_scenario(base, source="tiny.yaml")
+
+
+def test_duplicate_agent_names_are_reported_under_agents(base):
+    base["agents"].append(dict(base["agents"][0]))
+    with pytest.raises(ScenarioError, match=r"\n  agents: agent names must be unique, got 'r1' more than once$"):
         parse_scenario(base, source="tiny.yaml")
 
 

@@ -143,7 +143,7 @@ def test_infeasible_agent_whose_goal_no_neighbour_can_bring_within_reach():
     plan = synthesize(problem, strategy="centralized", timeout=60)
     assert plan.status == "infeasible"
     assert "agent a0: cannot meet F[0,3] g even alone" in plan.message
-    assert "agent a0: cells offering 'g' are reachable never within the horizon" in plan.message
+    assert "agent a0: cells offering 'g' are not reachable within the horizon" in plan.message
     assert "the conflict is between their runs" not in plan.message
     # the exact union is a subset of the box bound, and still contains every exact Post
     loose, tight = problem.team_model(), problem.team_model(exact_neighbour_sums=True)
@@ -620,7 +620,7 @@ def test_cli_solve_infeasible_and_bad_scenario(tmp_path, capsys):
     data["edges"] = [["r1", "nobody"]]
     bad.write_text(yaml.safe_dump(data), encoding="utf-8")
     assert main(["solve", str(bad)]) == 2
-    assert "edges[0] names 'nobody'" in capsys.readouterr().err
+    assert "\n  edges.0: names 'nobody', which is not an agent (r1, r2)" in capsys.readouterr().err
 
 
 def test_cli_demo(tmp_path):
@@ -776,7 +776,7 @@ def test_integer_program_says_what_it_cannot_plan(tmp_path, capsys):
     path.write_text(yaml.safe_dump(cut), encoding="utf-8")
     assert main(["solve", str(path), "--out", str(tmp_path / "out")]) == 2
     err = capsys.readouterr().err
-    assert "strategy 'milp' cannot plan this problem: cells cut by region boundaries" in err
+    assert f"{path}: strategy 'milp' cannot plan this problem: cells cut by region boundaries" in err
     assert "Traceback" not in err
     with pytest.raises(ValueError, match="needs the problem's geometry"):
         synthesize_team(base.team_model(), [a.formula for a in base.agents], horizon=base.horizon, strategy="milp")

@@ -1,9 +1,21 @@
 """Infinite (lasso) team plans: the closed loop is simulated over two loop periods and repeats after that."""
 
-import numpy as np
+from fractions import Fraction
 
-from mitlplan.io.scenario import load_scenario
+import numpy as np
+import yaml
+from hypothesis import given, settings
+from hypothesis import strategies as st
+
+from mitlplan.io.scenario import load_scenario, parse_scenario
+from mitlplan.logic import ast
+from mitlplan.logic.parser import parse_mitl
+from mitlplan.team.lasso import drift_loop, lasso_word, prefix_and_drift_loop, prefix_steps
 from mitlplan.team.plan import synthesize
+from mitlplan.team.synthesis import JointRun, consistency_violations, synthesize_team
+from mitlplan.wts.search import Budget
+from oracle import oracle_holds
+from test_team import _data, line_problems
 
 
 def test_lasso_plan_simulates_two_periods_and_is_periodic_after():
@@ -31,3 +43,97 @@ def test_lasso_plan_realised_by_optimal_inputs_is_periodic():
     assert np.allclose(sim.samples[n + loop], sim.samples[n], atol=1e-8)
     loop_cells = run.cells[run.loop_start :] + (run.cells[run.loop_start],)
     assert (sim.sample_cells[n : n + loop + 1] == np.array(loop_cells)).all()
+
+
+# ------------------------------------------------------------------------ lassos from a finite prefix (team.lasso)
+def test_the_paper_example_with_infinite_runs_is_a_prefix_then_the_drift():
+    """The product search alone spent 30 s on about 2,000 joint states (each has about 2,700 successors) without a
+    lasso; the finite prefix over the formulas' horizon (9 steps) and the drift give a verified one."""
+    data = yaml.safe_load(open("src/mitlplan/examples/paper_acc2017.yaml"))
+    data["horizon"] = None
+    plan = synthesize(parse_scenario(data).problem(), timeout=60)
+    assert plan.status == "solved" and plan.verified, plan.verification
+    assert "then the coupled drift until the joint cells repeat" in plan.method
+    attempt = plan.stats["attempts"][0]
+    assert attempt["strategy"] == "prefix and drift loop" and attempt["prefix_steps"] == 9
+    assert plan.run.loop_start is not None and plan.run.loop_start >= 9
+    for report in plan.agents:
+        assert not report.word.is_finite and oracle_holds(report.formula, report.word)
+
+
+@settings(max_examples=60, deadline=None)
+@given(line_problems(), st.sampled_from(["", "G !bad", "G F g", "F g"]))
+def test_lassos_from_a_finite_prefix_are_sound_and_found_where_the_product_has_one(case, extra):
+    """On small line models, every strategy's lasso (a prefix and the drift, else the product search) is consistent
+    and satisfies each formula by the brute-force oracle, and one is found exactly when the complete product
+    search finds one; the prefix stage alone proves infeasibility only when the product has no lasso."""
+    model, formulas, _ = case
+    if extra:
+        formulas = [ast.And(phi, parse_mitl(extra)) for phi in formulas]
+    expected = synthesize_team(model, formulas, horizon=None, strategy="centralized")
+    for strategy in ("auto", "best_response", "paper", "prioritized", "repair"):
+        out = synthesize_team(model, formulas, horizon=None, strategy=strategy)
+        assert (out.run is not None) == (expected.run is not None), strategy
+        if out.run is not None:
+            assert out.run.loop_start is not None and consistency_violations(model, out.run) == []
+            for i, phi in enumerate(formulas):
+                assert oracle_holds(phi, lasso_word(model, i, out.run))
+    direct = prefix_and_drift_loop(model, None, budget=Budget(None, None), formulas=formulas, strategy="auto")
+    if direct.proven_infeasible:
+        assert expected.run is None and all(ast.horizon(phi) is not None for phi in formulas)
+    if direct.run is not None:
+        assert consistency_violations(model, direct.run) == []
+        assert all(oracle_holds(phi, lasso_word(model, i, direct.run)) for i, phi in enumerate(formulas))
+
+
+def test_prefix_steps_and_drift_loop():
+    formulas = [parse_mitl("F[0.5,1.7] green"), parse_mitl("G[0,0.4] !red"), parse_mitl("G F a")]
+    assert prefix_steps(formulas, Fraction(1, 5)) == (9, False)
+    assert prefix_steps(formulas[:2], Fraction(1, 2)) == (4, True)
+    assert prefix_steps([parse_mitl("a")], Fraction(1)) == (1, True)
+    problem = parse_scenario(_data("two_agents")).problem()
+    model = problem.team_model()
+    cells, back = drift_loop(model, model.initial)
+    assert cells[0] == model.initial and 0 <= back < len(cells)
+    run = JointRun(tuple(cells), back)
+    assert consistency_violations(model, run) == []
+    assert drift_loop(model, model.initial, max_steps=0) is None
+
+
+def test_a_lasso_whose_drift_breaks_an_unbounded_formula_falls_back_to_the_product_search():
+    """``G F a`` for an agent whose drift settles away from ``a``: the drift loop is rejected and the product search
+    answers (a lasso that keeps returning to ``a``, or a proof)."""
+    data = _data("two_agents")
+    data["horizon"] = None
+    data["agents"][0]["formula"] = "G F a"
+    problem = parse_scenario(data).problem()
+    out = synthesize_team(problem.team_model(), [a.formula for a in problem.agents], horizon=None, timeout=60)
+    first = out.stats["attempts"][0]
+    assert first["strategy"] == "prefix and drift loop"
+    if first["found"]:
+        assert out.method.endswith("then the coupled drift until the joint cells repeat")
+    else:
+        assert "why" in first and out.stats["attempts"][-1]["strategy"] == "centralized"
+    expected = synthesize_team(problem.team_model(), [a.formula for a in problem.agents], horizon=None,
+                               strategy="centralized", timeout=60)  # fmt: skip
+    assert (out.run is None) == (expected.run is None)
+    if out.run is not None:
+        model = problem.team_model()
+        assert all(oracle_holds(a.formula, lasso_word(model, i, out.run)) for i, a in enumerate(problem.agents))
+
+
+def test_the_prefix_stage_proves_infeasibility_only_for_bounded_formulas():
+    data = _data("two_agents")
+    data["horizon"] = None
+    data["agents"][0]["formula"] = "F[0,0.2] a & G[0,1] !a"  # unsatisfiable, bounded
+    problem = parse_scenario(data).problem()
+    formulas = [a.formula for a in problem.agents]
+    out = prefix_and_drift_loop(problem.team_model(), None, budget=Budget(None, 60), formulas=formulas,
+                                strategy="auto")  # fmt: skip
+    assert out.run is None and out.proven_infeasible
+    plan = synthesize(problem, timeout=60)
+    assert plan.status == "infeasible"
+    assert [a["strategy"] for a in plan.stats["attempts"]] == ["prefix and drift loop"]
+    unbounded = prefix_and_drift_loop(problem.team_model(), None, budget=Budget(None, 60), strategy="auto",
+                                      formulas=[parse_mitl("F a & G !a"), formulas[1]])  # fmt: skip
+    assert unbounded.run is None and not unbounded.proven_infeasible  # (the product search decides those)

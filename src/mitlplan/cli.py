@@ -11,7 +11,7 @@ import warnings
 from collections.abc import Callable, Sequence
 from pathlib import Path
 
-from .errors import MitlplanError
+from .errors import MitlplanError, ScenarioError
 
 log = logging.getLogger("mitlplan")
 
@@ -131,6 +131,12 @@ def run_to_json(result) -> dict:
 PAPER_REPORTED_STEPS = {"a1": 6, "a2": 6, "a3": 5}  # Sec. simulation_results: 6 dt, 6 dt, 5 dt
 
 
+def _check_out_folder(out: str | None) -> None:
+    """``--out`` must name a folder (existing or not), checked before any work is done."""
+    if out and Path(out).exists() and not Path(out).is_dir():
+        raise MitlplanError(f"--out {out}: is a file; give a folder (it is created if missing)")
+
+
 def _write_outputs(plan, out: str, *, figures: bool, title: str | None = None) -> list[str]:
     from .io.results import write_json_atomic, write_text_atomic
 
@@ -176,6 +182,7 @@ def _solve(scenario, args) -> int:
 
     if getattr(args, "figures", False) and not args.out:
         raise MitlplanError("--figures writes into the output folder: give --out DIR as well")
+    _check_out_folder(args.out)
 
     transitions = getattr(args, "transitions", None)
     if transitions is not None:  # --transitions overrides abstraction.transitions
@@ -195,7 +202,10 @@ def _solve(scenario, args) -> int:
             options[key] = value
     log.info("solving %s: %d agents, %d cells", scenario.name, len(problem.agents), problem.decomposition.n_cells)
     with search_progress(f"solving {scenario.name}", quiet=args.quiet) as progress:
-        plan = synthesize(problem, progress=progress, **options)
+        try:
+            plan = synthesize(problem, progress=progress, **options)
+        except ScenarioError as exc:  # the problem cannot be planned so (strategy milp's scope): name the file
+            raise ScenarioError(f"{scenario.source}: {exc}") from None
     print(plan.summary())
     if args.out:
         figures = getattr(args, "figures", False)
@@ -232,6 +242,7 @@ def _cmd_demo(args: argparse.Namespace) -> int:
     from .io.scenario import builtin_example, load_scenario
     from .team.plan import synthesize
 
+    _check_out_folder(args.out)
     scenario = load_scenario(builtin_example("paper_acc2017"))
     problem = scenario.problem()
     print("The paper's example (Nikou et al., ACC 2017, Sec. simulation_results): 3 coupled agents, path graph")

@@ -5,6 +5,7 @@ See ``docs/scenarios.md`` for every key. Unknown keys are rejected (pydantic ``e
 
 from __future__ import annotations
 
+import re
 from fractions import Fraction
 from pathlib import Path
 from typing import Annotated, Any, Literal
@@ -225,12 +226,14 @@ class ScenarioSpec(_Strict):
     @model_validator(mode="after")
     def _names(self):
         names = [a.name for a in self.agents]
-        if len(set(names)) != len(names):
-            raise ValueError(f"agent names must be unique, got {names}")
+        # (checked on the whole file: the message starts with the path, which _format_errors shows as such)
+        twice = sorted({n for n in names if names.count(n) > 1})
+        if twice:
+            raise ValueError(f"agents: agent names must be unique, got {', '.join(map(repr, twice))} more than once")
         for k, (a, b) in enumerate(self.edges):
             for end in (a, b):
                 if end not in names:
-                    raise ValueError(f"edges[{k}] names {end!r}, which is not an agent ({', '.join(names)})")
+                    raise ValueError(f"edges.{k}: names {end!r}, which is not an agent ({', '.join(names)})")
         return self
 
 
@@ -256,6 +259,8 @@ def _format_errors(exc: ValidationError, source: str, data: dict | None = None) 
         loc = err["loc"]
         path = ".".join(str(p) for p in loc) or "(top level)"
         msg = err["msg"].removeprefix("Value error, ")
+        if not loc and re.match(r"[A-Za-z_][\w.]*: ", msg):  # a whole-file check that names its path
+            path, msg = msg.split(": ", 1)
         if err["type"] == "extra_forbidden":
             msg = "unknown key (not part of the scenario format; see docs/scenarios.md)"
         if len(loc) > 1 and loc[0] == "agents" and loc[1] in names:

@@ -157,10 +157,10 @@ def explain_infeasible(problem: Problem, *, timeout: float | None = None) -> str
             first = next((k for k, cells in enumerate(steps[i]) if any(atom in model.label(i, c) for c in cells)),
                          None)  # fmt: skip
             if first is None:
-                when = "never within the horizon" if finite else "never"
+                when = "not reachable within the horizon" if finite else "never reachable"
             else:
-                when = f"first at {format_fraction(first * problem.dt)} at the earliest"
-            lines.append(f"agent {a.name}: cells offering {atom!r} are reachable {when} (formula {a.formula})")
+                when = f"reachable first at {format_fraction(first * problem.dt)} at the earliest"
+            lines.append(f"agent {a.name}: cells offering {atom!r} are {when} (formula {a.formula})")
     if out_of_time:
         lines.append(f"(the {timeout:.3g} s for the explanation ran out: whether {', '.join(out_of_time)} can meet "
                      "their formulas alone was not checked)")  # fmt: skip

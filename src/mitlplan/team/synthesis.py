@@ -28,6 +28,10 @@ Strategies (every one ends with the exact consistency check; ``auto`` is the def
   with an optimal run or a proof), then ``repair``, then ``prioritized``, then (through
   :func:`mitlplan.team.plan.synthesize`) ``milp`` where it applies, then ``centralized``.
 
+Infinite horizons: every strategy but ``centralized`` first plans a finite prefix over the formulas' bounded parts
+with itself and lets the coupled drift close a loop, checked exactly (:mod:`mitlplan.team.lasso`); then
+``centralized`` (the joint lasso search) when that finds nothing.
+
 Each agent's individual WTS uses an over-approximation of ``Post_i`` where a neighbour's cell is unknown: the model's
 ``post`` accepts, for each neighbour, either a cell or a set of possible cells.
 
@@ -728,6 +732,9 @@ def synthesize_team(
                      stages["milp"])  # fmt: skip
             if found is not None and found.run is not None:
                 outcome = found
+        if horizon is None and strategy != "centralized":  # lassos: a finite prefix, then the drift (team.lasso)
+            outcome = run_stage("prefix and drift loop", prefix_and_drift_loop, formulas=formulas, strategy=strategy,
+                                runs_per_agent=runs_per_agent, max_combinations=max_combinations)  # fmt: skip
         if outcome is None or (outcome.run is None and not outcome.proven_infeasible):
             outcome = run_stage("centralized", centralized, horizon=horizon)
     except SearchBudgetExceeded as exc:  # keep what was tried before the budget ran out
@@ -742,5 +749,6 @@ def synthesize_team(
 from .centralized import _JointProduct, centralized  # noqa: E402, F401
 from .groups import best_response, joint_response  # noqa: E402, F401 - re-exported
 from .individual_runs import paper_steps  # noqa: E402, F401 - re-exported
+from .lasso import prefix_and_drift_loop  # noqa: E402
 from .prioritized import prioritized  # noqa: E402, F401 - re-exported
 from .repair import repair  # noqa: E402

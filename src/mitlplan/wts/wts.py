@@ -511,6 +511,10 @@ class WTS:
         >>> T = WTS.from_dict({"states": ["a", "b"], "initial": ["a"], "transitions": [["a", "b", "1/3"]]})
         >>> [str(t) for t in T.transitions]
         ['a -> b (1/3)']
+        >>> import json  # integer states: JSON writes the labels' keys as strings, read back as the states
+        >>> WTS.from_dict(json.loads(json.dumps({"states": [0, 1], "initial": [0], "transitions": [[0, 1, 1]],
+        ...                                      "labels": {1: ["goal"]}}))).labels
+        {1: frozenset({'goal'})}
         """
         if not isinstance(data, Mapping):
             raise WTSError(f"a WTS description must be a mapping, got {type(data).__name__}")
@@ -520,12 +524,18 @@ class WTS:
         for key in ("states", "initial", "transitions"):
             if key not in data:
                 raise WTSError(f"missing key {key!r}")
-        return cls(
-            states=data["states"],
-            initial=data["initial"],
-            transitions=data["transitions"],
-            labels={} if data.get("labels") is None else data["labels"],
-        )
+        labels = {} if data.get("labels") is None else data["labels"]
+        states = data["states"]
+        if isinstance(labels, Mapping) and isinstance(states, list | tuple):
+            # JSON object keys are strings: a key naming no state but spelling exactly one (an integer state) is it
+            spelled: dict[str, list] = {}
+            for state in states:
+                if isinstance(state, Hashable):
+                    spelled.setdefault(str(state), []).append(state)
+            names = set(s for s in states if isinstance(s, Hashable))
+            labels = {(spelled[k][0] if isinstance(k, str) and k not in names and len(spelled.get(k, ())) == 1
+                       else k): v for k, v in labels.items()}  # fmt: skip
+        return cls(states=states, initial=data["initial"], transitions=data["transitions"], labels=labels)
 
     def to_dict(self) -> dict:
         """The description that :meth:`from_dict` reads (durations as exact strings, sorted labels).
