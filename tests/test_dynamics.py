@@ -94,6 +94,11 @@ def test_named_agents_and_name_edges():
         CoupledSystem(3, [(2, 1), (1, 0)], v_max=1, names=[0.5, 2.0, 1.0])
     assert CoupledSystem(3, [(np.int64(0), 1), (1, np.int64(2))], v_max=1).edges == ((0, 1), (1, 2))
     assert CoupledSystem(2, [(np.str_("a"), "b")], v_max=1, names=["a", "b"]).edges == ((0, 1),)
+    # integer names other than 0..N-1: edges name agents; an integer that is not a name is never read as an index
+    assert CoupledSystem(3, [(10, 20), (20, 30)], v_max=1, names=[10, 20, 30]).edges == ((0, 1), (1, 2))
+    with pytest.raises(GraphError, match=r"0 is not an agent name \(10, 20, 30\); with integer names, edges must"):
+        CoupledSystem(3, [(0, 10), (10, 20)], v_max=1, names=[10, 20, 30])
+    assert CoupledSystem(3, [(0, 1), (1, 2)], v_max=1, names=["a", "b", "c"]).edges == ((0, 1), (1, 2))
 
 
 @pytest.mark.parametrize(

@@ -143,6 +143,8 @@ def read_edges(edges: object, names: tuple[Hashable, ...]) -> tuple[tuple[int, i
     n = len(names)
     index = {name: k for k, name in enumerate(names)}
     names_are_indices = names == tuple(range(n))
+    # integer names other than 0..N-1: an integer end that is not a name could be an index or a typo; refuse it
+    integer_names = any(isinstance(name, int | np.integer) and not isinstance(name, bool) for name in names)
     if isinstance(edges, str | bytes) or not isinstance(edges, Sequence | set | frozenset | tuple | list):
         try:
             edges = list(edges)  # type: ignore[arg-type]
@@ -166,6 +168,11 @@ def read_edges(edges: object, names: tuple[Hashable, ...]) -> tuple[tuple[int, i
             elif names_are_indices or isinstance(end, bool):
                 raise GraphError(
                     f"edges[{k}] = {tuple(edge)!r}: {end!r} is not an agent; expected an index in 0..{n - 1}"
+                )
+            elif isinstance(end, int | np.integer) and integer_names:
+                raise GraphError(
+                    f"edges[{k}] = {tuple(edge)!r}: {end!r} is not an agent name ({', '.join(map(str, names))}); "
+                    "with integer names, edges must name agents (an index would be ambiguous)"
                 )
             elif isinstance(end, int | np.integer) and 0 <= int(end) < n:
                 pair.append(int(end))
