@@ -371,6 +371,15 @@ def paper_example(timeout: float) -> None:
         f"(optimal cost {e.get('cost')}) {e.get('note', '')}",
         flush=True,
     )
+    print("== paper example with infinite runs (horizon: null): lasso plans, end to end per strategy")
+    for strategy in ("auto", "paper", "best_response", "repair", "prioritized", "centralized"):
+        t0 = time.perf_counter()
+        problem = parse_scenario({**data, "horizon": None}).problem()
+        r = run_strategy(problem, strategy, timeout)
+        total = time.perf_counter() - t0
+        stages = ", ".join(f"{k} {v:.3f}" for k, v in r["stages"].items())
+        print(f"  {strategy:<12} {r['status']:<16} verified={r['verified']!s:<5} end-to-end {total:6.2f} s, "
+              f"{r['states']} states; stages: {stages}; method: {r['method']}", flush=True)  # fmt: skip
 
 
 def profile_centralized(data: dict, timeout: float) -> None:
@@ -397,6 +406,7 @@ def main() -> None:
     ap.add_argument("--profile", default=None, metavar="NAME", help="profile centralized on e.g. path3_20x20")
     ap.add_argument("--fine-star", action="store_true", help="only the star at degree-aware parameters")
     ap.add_argument("--flow", action="store_true", help="only the family with transitions 'flow'")
+    ap.add_argument("--paper", action="store_true", help="only the paper's example (finite and infinite runs)")
     ap.add_argument("--lam", type=float, default=None, help="with --flow: this lam instead of the family's 0.6")
     ap.add_argument("--throughput", action="store_true", help="only the centralized search, batched vs A*")
     ap.add_argument("--star-reach", action="store_true", help="only one step of Post_i for the star's leaf and hub")
@@ -427,6 +437,8 @@ def main() -> None:
         flow_family(instances, args.timeout, args.lam)
         return
     paper_example(args.timeout)
+    if args.paper:
+        return
     print(
         "\n== family: seconds from the problem (abstraction is lazy, so it is inside the search), product states; "
         f"timeout {args.timeout:g} s per run.\n   paper / best response / repair / prioritized: the decentralized "
