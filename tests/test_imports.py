@@ -1,15 +1,38 @@
 """Every module of the package imports on its own in a fresh interpreter.
 
 The test suite imports modules in one order; an import cycle that only breaks when another module comes first (the
-command line imports just what it needs) would pass every other test. One interpreter per module, a few at a time.
+command line imports just what it needs) would pass every other test. A fresh interpreter loads the third-party
+libraries once and then, per module, forks a child that imports only that module of the package.
 """
 
 import pkgutil
 import subprocess
 import sys
-from concurrent.futures import ThreadPoolExecutor
 
 import mitlplan
+
+_FORK_EACH = """
+import importlib, os, sys
+import lark, matplotlib, networkx, numpy, pydantic, scipy.optimize, scipy.sparse, shapely, yaml  # preloaded
+failed = []
+for name in sys.argv[1:]:
+    read, write = os.pipe()
+    pid = os.fork()
+    if pid == 0:
+        os.close(read)
+        try:
+            importlib.import_module(name)
+        except BaseException as exc:
+            os.write(write, f"{type(exc).__name__}: {exc}".encode()[:4000])
+            os._exit(1)
+        os._exit(0)
+    os.close(write)
+    message = os.read(read, 4096).decode()
+    os.close(read)
+    if os.waitpid(pid, 0)[1] != 0:
+        failed.append((name, message))
+print(repr(failed))
+"""
 
 
 def _modules() -> list[str]:
@@ -20,14 +43,17 @@ def _modules() -> list[str]:
 def test_every_module_imports_first_in_a_fresh_interpreter():
     modules = _modules()
     assert len(modules) > 40 and "mitlplan.automata.export" in modules and "mitlplan.team.repair" in modules
+    done = subprocess.run([sys.executable, "-c", _FORK_EACH, *modules], capture_output=True, text=True, timeout=600)
+    assert done.returncode == 0, done.stderr
+    assert done.stdout.strip() == "[]", done.stdout
 
-    def load(name: str) -> tuple[str, int, str]:
-        done = subprocess.run([sys.executable, "-c", f"import {name}"], capture_output=True, text=True, timeout=120)
-        return name, done.returncode, done.stderr.strip().splitlines()[-1:] if done.returncode else ""
 
-    with ThreadPoolExecutor(max_workers=4) as pool:
-        failed = [(name, err) for name, rc, err in pool.map(load, modules) if rc != 0]
-    assert not failed, failed
+def test_the_import_check_sees_a_cycle():
+    """The check itself: a module that cannot be imported first is reported."""
+    done = subprocess.run([sys.executable, "-c", _FORK_EACH, "mitlplan.no_such_module", "mitlplan.exact"],
+                          capture_output=True, text=True, timeout=600)  # fmt: skip
+    assert "mitlplan.no_such_module" in done.stdout and "ModuleNotFoundError" in done.stdout
+    assert "mitlplan.exact'" not in done.stdout
 
 
 def test_the_names_moved_to_the_explicit_product_module_are_still_importable_from_the_product_module():

@@ -51,9 +51,18 @@ def paper_plan() -> TeamPlan:
 
 @pytest.fixture(scope="session")
 def tiny_plan() -> TeamPlan:
-    # the paper's transition law only: this plan then fails |v| <= v_max, which the report must show
-    plan = synthesize(parse_scenario(TINY).problem(), realisation="law")
-    assert plan.status == "solved"
+    # the paper's transition law only: the first plan found then fails |v| <= v_max, which the report must show
+    # (synthesize would search again without the failed transitions: verified here alone, without that)
+    from mitlplan.team.plan import verify_run
+    from mitlplan.team.synthesis import synthesize_team
+
+    problem = parse_scenario(TINY).problem()
+    model = problem.team_model()
+    found = synthesize_team(model, [a.formula for a in problem.agents], horizon=problem.horizon)
+    plan = verify_run(problem, found.run, method=found.method, stats=found.stats, model=model, realisation="law")
+    assert plan.status == "solved" and not plan.verified
+    replanned = synthesize(problem, realisation="law")
+    assert replanned.verified and replanned.stats["replans"][-1]["verified"]
     return plan
 
 

@@ -36,6 +36,7 @@ from ..wts.budget import check_budget
 from .explain import explain_infeasible
 from .geometry import post_geometry
 from .integer import integer_program_synthesis, unsupported
+from .replan import replan_until_verified
 from .result import AgentReport, TeamPlan, _number, met_time  # noqa: F401 - re-exported
 from .synthesis import (
     STRATEGIES,
@@ -629,8 +630,26 @@ def synthesize(
         left = None if timeout is None else max(0.0, timeout - (time.perf_counter() - t0))
         message = explain_infeasible(problem, timeout=left)
         return TeamPlan("infeasible", outcome.method, problem, stats=stats, message=message)
-    return verify_run(problem, outcome.run, method=outcome.method, stats=stats, model=model,
-                      simulate_method=simulate_method, realisation=realisation, progress=progress)  # fmt: skip
+
+    def verify(found):
+        found_stats = dict(found.stats)
+        found_stats["stage_seconds"] = {**seconds, **found_stats.get("stage_seconds", {})}
+        return verify_run(problem, found.run, method=found.method, stats=found_stats, model=model,
+                          simulate_method=simulate_method, realisation=realisation, progress=progress)  # fmt: skip
+
+    plan = verify(outcome)
+    if plan.verified or strategy == "milp":
+        return plan
+    # step 5 failed (|v| > v_max, a path out of the workspace): search again without the failed transitions
+
+    def search(restricted, left):
+        return synthesize_team(restricted, formulas, horizon=problem.horizon, strategy=strategy,
+                               max_states=max_states, timeout=left, runs_per_agent=runs_per_agent,
+                               max_combinations=max_combinations, progress=progress)  # fmt: skip
+
+    first = time.perf_counter() - t0
+    left = None if timeout is None else max(0.0, timeout - first)
+    return replan_until_verified(plan, model, search=search, verify=verify, timeout=left, first_seconds=first)
 
 
 def verify_run(problem: Problem, run: JointRun, *, method: str = "given", stats: dict | None = None, model=None,

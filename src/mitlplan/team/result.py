@@ -317,6 +317,12 @@ class TeamPlan:
             lines.append("closed loop: optimal inputs" + ("" if law is None else
                          f" (the transition law needs {law:.3f} v_max)"))  # fmt: skip
         st = self.stats
+        replans = (st or {}).get("replans")
+        if replans:
+            first = "; ".join((st or {}).get("first_plan_failures", [])[:2])
+            outcome = "verified" if self.verified else "none verified"
+            lines.append(f"re-planned {len(replans)} time(s) without the transitions that failed step 5 ({outcome})"
+                         + (f"; the first plan: {first}" if first else ""))  # fmt: skip
         if st:
             lines.append(f"product states {st.get('product_states')}, {st.get('seconds')} s search, "
                          f"dt {format_fraction(p.dt)}, lam {p.lam}, {p.decomposition.n_cells} cells")  # fmt: skip
