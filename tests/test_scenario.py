@@ -241,3 +241,12 @@ def test_transitions_key(base):
     base["abstraction"].update(transitions="flow", mode="certified", R=30)
     with pytest.raises(ScenarioError, match=r"transitions 'flow' needs mode 'practical'"):
         parse_scenario(base, source="tiny.yaml")
+
+
+@pytest.mark.parametrize("count", [0, 1])
+def test_a_team_needs_two_agents(base, count):
+    base["agents"] = base["agents"][:count]
+    base["edges"] = []
+    with pytest.raises(ScenarioError, match=f"\\n  agents: a team needs at least two agents, got {count} "
+                                            r"\(a single agent has no coupling: plan it with mitlplan plan on a WTS\)"):
+        parse_scenario(base, source="tiny.yaml")

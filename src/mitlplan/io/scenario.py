@@ -208,7 +208,7 @@ class ScenarioSpec(_Strict):
     description: str = ""
     workspace: list[Interval1D] | dict[Literal["polygon"], list[Point]]
     regions: list[RegionSpec] = Field(default_factory=list)
-    agents: list[AgentSpec] = Field(min_length=1)
+    agents: list[AgentSpec]
     edges: list[Annotated[list[str], Field(min_length=2, max_length=2)]] = Field(default_factory=list)
     v_max: Real = Field(gt=0, allow_inf_nan=False)
     abstraction: AbstractionSpec
@@ -227,6 +227,9 @@ class ScenarioSpec(_Strict):
     def _names(self):
         names = [a.name for a in self.agents]
         # (checked on the whole file: the message starts with the path, which _format_errors shows as such)
+        if len(names) < 2:
+            raise ValueError(f"agents: a team needs at least two agents, got {len(names)} (a single agent has no "
+                             "coupling: plan it with mitlplan plan on a WTS)")  # fmt: skip
         twice = sorted({n for n in names if names.count(n) > 1})
         if twice:
             raise ValueError(f"agents: agent names must be unique, got {', '.join(map(repr, twice))} more than once")
