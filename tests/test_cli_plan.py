@@ -173,3 +173,7 @@ def test_out_must_be_a_folder_and_is_checked_before_solving(tmp_path, capsys):
         assert f"--out {afile}: is a file; give a folder (it is created if missing)" in captured.err
         assert "status:" not in captured.out  # nothing was solved
     assert afile.read_text(encoding="utf-8") == "x"
+    assert main(["solve", "src/mitlplan/examples/paper_acc2017.yaml", "--out", str(afile / "sub")]) == 2
+    captured = capsys.readouterr()
+    assert f"--out {afile / 'sub'}: {afile} is a file, so the folder cannot be created" in captured.err
+    assert "status:" not in captured.out

@@ -126,11 +126,12 @@ def test_boundary_points_along_grid_lines_of_an_l_shaped_workspace():
 
 def test_cells_at_rejects_points_of_the_wrong_dimension():
     d = decompose([(0, 4), (0, 2)], cell_size=1)
-    with pytest.raises(GeometryError, match=r"shape \(m, 2\), got shape \(1, 4\)"):
+    with pytest.raises(GeometryError, match=r"shape \(m, 2\) or one point of 2 coordinates, got shape \(1, 4\)"):
         d.cells_at([[0.5, 0.5, 3.5, 1.5]])
-    with pytest.raises(GeometryError, match=r"shape \(m, 2\), got shape \(3,\)"):
+    with pytest.raises(GeometryError, match=r"shape \(m, 2\) or one point of 2 coordinates, got shape \(3,\)"):
         d.cells_at([0.5, 0.5, 1.0])
     assert d.cells_at([]).tolist() == []
+    assert d.cells_at([3.5, 1.5]).tolist() == [7]  # one point
 
 
 def test_neighbors_are_symmetric_and_touch(dec):

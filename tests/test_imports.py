@@ -61,7 +61,9 @@ def test_the_names_moved_to_the_explicit_product_module_are_still_importable_fro
             "from mitlplan.automata import explicit\n"
             "assert product_to_dot is explicit.product_to_dot and ExplicitProduct is explicit.ExplicitProduct\n"
             "import mitlplan.automata.product as p\n"
-            "try:\n    p.no_such_name\nexcept AttributeError as e:\n    print(e)\n")  # fmt: skip
+            "try:\n    p.no_such_name\nexcept AttributeError as e:\n    print(e)\n"
+            "from mitlplan.automata.product import *\n"
+            "assert explore_product is explicit.explore_product and make_product is p.make_product\n")  # fmt: skip
     done = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True, timeout=120)
     assert done.returncode == 0, done.stderr
     assert "has no attribute 'no_such_name'" in done.stdout

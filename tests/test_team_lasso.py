@@ -137,3 +137,10 @@ def test_the_prefix_stage_proves_infeasibility_only_for_bounded_formulas():
     unbounded = prefix_and_drift_loop(problem.team_model(), None, budget=Budget(None, 60), strategy="auto",
                                       formulas=[parse_mitl("F a & G !a"), formulas[1]])  # fmt: skip
     assert unbounded.run is None and not unbounded.proven_infeasible  # (the product search decides those)
+
+
+def test_no_time_left_for_the_prefix_is_an_exhausted_budget_not_a_crash():
+    problem = load_scenario("examples/patrol_infinite.yaml").problem()
+    for strategy in ("auto", "best_response", "centralized"):
+        plan = synthesize(problem, strategy=strategy, timeout=0)
+        assert plan.status == "budget_exhausted" and "timeout" in plan.message, strategy

@@ -133,8 +133,14 @@ PAPER_REPORTED_STEPS = {"a1": 6, "a2": 6, "a3": 5}  # Sec. simulation_results: 6
 
 def _check_out_folder(out: str | None) -> None:
     """``--out`` must name a folder (existing or not), checked before any work is done."""
-    if out and Path(out).exists() and not Path(out).is_dir():
+    if not out:
+        return
+    path = Path(out)
+    if path.exists() and not path.is_dir():
         raise MitlplanError(f"--out {out}: is a file; give a folder (it is created if missing)")
+    parent = next((p for p in path.absolute().parents if p.exists()), None)
+    if not path.exists() and parent is not None and not parent.is_dir():
+        raise MitlplanError(f"--out {out}: {parent} is a file, so the folder cannot be created")
 
 
 def _write_outputs(plan, out: str, *, figures: bool, title: str | None = None) -> list[str]:

@@ -640,8 +640,11 @@ class Decomposition(BallQueries):
         pts = np.asarray(points, dtype=float)
         if pts.size == 0:
             return np.zeros(0, dtype=np.int64)
+        if pts.shape == (self.dim,):  # one point
+            pts = pts.reshape(1, self.dim)
         if pts.ndim != 2 or pts.shape[1] != self.dim:
-            raise GeometryError(f"points must be an array of shape (m, {self.dim}), got shape {pts.shape}")
+            raise GeometryError(f"points must be an array of shape (m, {self.dim}) or one point of {self.dim} "
+                                f"coordinates, got shape {pts.shape}")  # fmt: skip
         lo, hi, h = np.array(self.lo), np.array(self.hi), np.array(self.h)
         inside = np.all((pts >= lo) & (pts <= hi), axis=1)
         idx = np.floor((pts - lo) / h).astype(np.int64)

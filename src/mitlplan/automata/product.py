@@ -678,6 +678,8 @@ def accepts(tba: TBA, word: TimedWord, *, caps: str = "clock") -> bool:
 
 
 _MOVED = ("ExplicitProduct", "explore_product", "product_to_dot")  # to mitlplan.automata.explicit
+__all__ = ["CAPS", "TBAProduct", "accepts", "find_accepting_run_tba", "make_product", "search_accepting_run_tba",
+           "word_as_wts", *_MOVED]  # fmt: skip
 
 
 def __getattr__(name: str):

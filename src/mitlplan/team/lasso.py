@@ -189,9 +189,10 @@ def prefix_and_drift_loop(model, automata, *, budget: Budget, formulas: Sequence
     sub = budget.share(None if budget.max_states is None else max(1, (budget.max_states - budget.states) // 2),
                        None if left is None else max(0.0, left / 2))  # fmt: skip
     try:
+        seconds = sub.seconds_left()  # (a moment after the share was made: it can be a little below 0)
         finite = synthesize_team(model, formulas, horizon=steps, strategy=strategy, max_states=sub.max_states,
-                                 timeout=sub.seconds_left(), runs_per_agent=runs_per_agent,
-                                 max_combinations=max_combinations)  # fmt: skip
+                                 timeout=None if seconds is None else max(0.0, seconds), runs_per_agent=runs_per_agent,
+                                 max_combinations=max_combinations, progress=budget.progress)  # fmt: skip
     except SearchBudgetExceeded as exc:
         sub.states, sub.edges = exc.stats.get("product_states", 0), exc.stats.get("product_edges", 0)
         budget.take_back(sub)
