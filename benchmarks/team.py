@@ -380,6 +380,19 @@ def paper_example(timeout: float) -> None:
         stages = ", ".join(f"{k} {v:.3f}" for k, v in r["stages"].items())
         print(f"  {strategy:<12} {r['status']:<16} verified={r['verified']!s:<5} end-to-end {total:6.2f} s, "
               f"{r['states']} states; stages: {stages}; method: {r['method']}", flush=True)  # fmt: skip
+    patrol = {**data, "horizon": None, "agents": [
+        {**data["agents"][0], "services": ["green", "orange"], "formula": "G F green & G F orange"},
+        {**data["agents"][1], "services": ["red", "black"], "formula": "G F red & G !black"},
+        {**data["agents"][2], "services": ["black", "yellow"], "formula": "G F black & G F yellow"}]}  # fmt: skip
+    print("== the paper's workspace and agents with recurrent tasks (G F green & G F orange; G F red & G !black; "
+          "G F black & G F yellow), infinite runs")
+    for strategy in ("auto", "centralized"):
+        t0 = time.perf_counter()
+        r = run_strategy(parse_scenario(patrol).problem(), strategy, 3 * timeout)
+        total = time.perf_counter() - t0
+        stages = ", ".join(f"{k} {v:.3f}" for k, v in r["stages"].items())
+        print(f"  {strategy:<12} {r['status']:<16} verified={r['verified']!s:<5} end-to-end {total:6.2f} s, "
+              f"{r['states']} states; stages: {stages}; method: {r['method']}", flush=True)  # fmt: skip
 
 
 def profile_centralized(data: dict, timeout: float) -> None:

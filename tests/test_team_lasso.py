@@ -10,7 +10,7 @@ from hypothesis import strategies as st
 from mitlplan.io.scenario import load_scenario, parse_scenario
 from mitlplan.logic import ast
 from mitlplan.logic.parser import parse_mitl
-from mitlplan.team.lasso import drift_loop, lasso_word, prefix_and_drift_loop, prefix_steps
+from mitlplan.team.lasso import drift_loop, lasso_word, prefix_and_loop, prefix_steps
 from mitlplan.team.plan import synthesize
 from mitlplan.team.synthesis import JointRun, consistency_violations, synthesize_team
 from mitlplan.wts.search import Budget
@@ -55,14 +55,14 @@ def test_the_paper_example_with_infinite_runs_is_a_prefix_then_the_drift():
     assert plan.status == "solved" and plan.verified, plan.verification
     assert "then the coupled drift until the joint cells repeat" in plan.method
     attempt = plan.stats["attempts"][0]
-    assert attempt["strategy"] == "prefix and drift loop" and attempt["prefix_steps"] == 9
+    assert attempt["strategy"] == "prefix and loop" and attempt["prefix_steps"] == 9
     assert plan.run.loop_start is not None and plan.run.loop_start >= 9
     for report in plan.agents:
         assert not report.word.is_finite and oracle_holds(report.formula, report.word)
 
 
 @settings(max_examples=60, deadline=None)
-@given(line_problems(), st.sampled_from(["", "G !bad", "G F g", "F g"]))
+@given(line_problems(), st.sampled_from(["", "G !bad", "G F g", "F g", "G F g & G !bad"]))
 def test_lassos_from_a_finite_prefix_are_sound_and_found_where_the_product_has_one(case, extra):
     """On small line models, every strategy's lasso (a prefix and the drift, else the product search) is consistent
     and satisfies each formula by the brute-force oracle, and one is found exactly when the complete product
@@ -78,7 +78,7 @@ def test_lassos_from_a_finite_prefix_are_sound_and_found_where_the_product_has_o
             assert out.run.loop_start is not None and consistency_violations(model, out.run) == []
             for i, phi in enumerate(formulas):
                 assert oracle_holds(phi, lasso_word(model, i, out.run))
-    direct = prefix_and_drift_loop(model, None, budget=Budget(None, None), formulas=formulas, strategy="auto")
+    direct = prefix_and_loop(model, None, budget=Budget(None, None), formulas=formulas, strategy="auto")
     if direct.proven_infeasible:
         assert expected.run is None and all(ast.horizon(phi) is not None for phi in formulas)
     if direct.run is not None:
@@ -100,18 +100,18 @@ def test_prefix_steps_and_drift_loop():
     assert drift_loop(model, model.initial, max_steps=0) is None
 
 
-def test_a_lasso_whose_drift_breaks_an_unbounded_formula_falls_back_to_the_product_search():
-    """``G F a`` for an agent whose drift settles away from ``a``: the drift loop is rejected and the product search
-    answers (a lasso that keeps returning to ``a``, or a proof)."""
+def test_a_lasso_whose_drift_breaks_an_unbounded_formula_gets_a_planned_loop_or_the_product_search():
+    """``G F a`` for an agent whose drift settles away from ``a``: the drift loop is rejected; a planned loop
+    through ``a`` or the product search answers, and a lasso exists exactly when the product search finds one."""
     data = _data("two_agents")
     data["horizon"] = None
     data["agents"][0]["formula"] = "G F a"
     problem = parse_scenario(data).problem()
     out = synthesize_team(problem.team_model(), [a.formula for a in problem.agents], horizon=None, timeout=60)
     first = out.stats["attempts"][0]
-    assert first["strategy"] == "prefix and drift loop"
-    if first["found"]:
-        assert out.method.endswith("then the coupled drift until the joint cells repeat")
+    assert first["strategy"] == "prefix and loop"
+    if first["found"]:  # the drift's loop, or a loop planned to meet the recurrent target
+        assert "then the coupled drift until the joint cells repeat" in out.method or "then a loop of" in out.method
     else:
         assert "why" in first and out.stats["attempts"][-1]["strategy"] == "centralized"
     expected = synthesize_team(problem.team_model(), [a.formula for a in problem.agents], horizon=None,
@@ -128,13 +128,13 @@ def test_the_prefix_stage_proves_infeasibility_only_for_bounded_formulas():
     data["agents"][0]["formula"] = "F[0,0.2] a & G[0,1] !a"  # unsatisfiable, bounded
     problem = parse_scenario(data).problem()
     formulas = [a.formula for a in problem.agents]
-    out = prefix_and_drift_loop(problem.team_model(), None, budget=Budget(None, 60), formulas=formulas,
+    out = prefix_and_loop(problem.team_model(), None, budget=Budget(None, 60), formulas=formulas,
                                 strategy="auto")  # fmt: skip
     assert out.run is None and out.proven_infeasible
     plan = synthesize(problem, timeout=60)
     assert plan.status == "infeasible"
-    assert [a["strategy"] for a in plan.stats["attempts"]] == ["prefix and drift loop"]
-    unbounded = prefix_and_drift_loop(problem.team_model(), None, budget=Budget(None, 60), strategy="auto",
+    assert [a["strategy"] for a in plan.stats["attempts"]] == ["prefix and loop"]
+    unbounded = prefix_and_loop(problem.team_model(), None, budget=Budget(None, 60), strategy="auto",
                                       formulas=[parse_mitl("F a & G !a"), formulas[1]])  # fmt: skip
     assert unbounded.run is None and not unbounded.proven_infeasible  # (the product search decides those)
 
@@ -144,3 +144,23 @@ def test_no_time_left_for_the_prefix_is_an_exhausted_budget_not_a_crash():
     for strategy in ("auto", "best_response", "centralized"):
         plan = synthesize(problem, strategy=strategy, timeout=0)
         assert plan.status == "budget_exhausted" and "timeout" in plan.message, strategy
+
+
+def test_a_recurrent_task_gets_a_loop_planned_back_to_the_prefix_end():
+    """``G F a & G !b`` for r1: the drift settles away from ``a``, so a loop is planned from the prefix's last joint
+    cells (through ``a``, avoiding ``b``, every agent back in its cell) and the lasso is verified."""
+    data = _data("two_agents")
+    data["horizon"] = None
+    data["agents"][0]["formula"], data["agents"][0]["services"] = "G F a & G !b", ["a", "b"]
+    problem = parse_scenario(data).problem()
+    plan = synthesize(problem, timeout=60)
+    assert plan.status == "solved" and plan.verified, plan.verification
+    assert "then a loop of" in plan.method and "back to the prefix's end" in plan.method
+    attempt = plan.stats["attempts"][0]
+    assert attempt["strategy"] == "prefix and loop" and attempt["loop_steps"] >= 1
+    run = plan.run
+    assert consistency_violations(problem.team_model(), run) == []  # the closing step included
+    for report in plan.agents:
+        assert oracle_holds(report.formula, report.word)
+    loop_labels = [problem.team_model().label(0, c[0]) for c in run.cells[run.loop_start :]]
+    assert any("a" in lab for lab in loop_labels) and not any("b" in lab for lab in loop_labels)

@@ -1,4 +1,4 @@
-"""Infinite (lasso) joint runs from a finite one (beyond the paper): a finite prefix, then the coupled drift.
+"""Infinite (lasso) joint runs from finite ones (beyond the paper): a finite prefix, then a loop.
 
 The paper's runs are infinite (Def. consistent_runs, the Büchi WTS of Def. buchi_WTS), and its step 4 searches the
 product ``T_p ⊗ A_p`` for an accepting lasso. Searched directly, that product branches as the product of the agents'
@@ -13,7 +13,14 @@ truth on an infinite word is decided by the positions up to their time horizon. 
 2. **Loop.** From the prefix's last joint cells, every agent moves to the cell of its ``Post_i`` ball's centre for
    its neighbours' actual cells (where the coupling takes it with no input; consistent by construction) until the
    joint cells repeat; the run loops back there. The joint cells are finitely many, so they repeat.
-3. **Check.** The lasso is returned only when it is consistent (Def. consistent_runs, the closing step included) and
+3. **Planned loop**, when the drift's loop breaks a formula: recurrent tasks (conjuncts ``G F p``, ``G F[0,b] p``
+   and ``F p``, ``p`` propositional) are left out of the prefix's formula (the finite reading of ``G F p`` asks for
+   ``p`` at the last sample) and met by a loop instead. From the prefix's last joint cells, the chosen finite
+   strategy plans a joint run of ``L`` steps in which each agent meets ``F[0, L dt] p`` for each of its recurrent
+   targets and ``G[0, L dt] q`` for each of its invariants (conjuncts ``G q``), and is back in its own cell at
+   ``L dt``; the run then loops from its end to its start. ``L`` is twice the number of steps the farthest target
+   needs (from the agents' reachable cells), then twice that.
+4. **Check.** The lasso is returned only when it is consistent (Def. consistent_runs, the closing step included) and
    every agent's lasso word satisfies its formula (:func:`~mitlplan.logic.semantics.holds`), which a formula with
    an unbounded part (``G !obs``, ``G F a``) may not; then the caller searches the product itself.
 
@@ -25,16 +32,66 @@ from __future__ import annotations
 
 import math
 from collections.abc import Sequence
+from dataclasses import replace
 from fractions import Fraction  # noqa: F401 - used by the examples
 
 from ..errors import SearchBudgetExceeded
 from ..logic import ast
+from ..logic.interval import Interval
 from ..logic.semantics import holds
+from ..logic.simplify import evaluate_propositional
 from ..logic.words import TimedWord
 from ..wts.search import Budget
-from .synthesis import JointRun, SynthesisOutcome, TeamModel, consistency_violations
+from .synthesis import JointRun, SynthesisOutcome, TeamModel, consistency_violations, reachable_cells
 
 _MAX_TAIL = 10_000  # most drift steps after the prefix before giving up on a repeat
+_MAX_LOOP = 200  # most steps of a planned loop
+HOME = "_home"  # the proposition of an agent's own cell at the loop's start, for the planned loop
+
+
+def _conjuncts(phi: ast.Formula) -> list[ast.Formula]:
+    if isinstance(phi, ast.And):
+        return _conjuncts(phi.left) + _conjuncts(phi.right)
+    return [phi]
+
+
+def _propositional(phi: ast.Formula) -> bool:
+    return not any(isinstance(node, ast.Temporal) for node in phi.walk())
+
+
+def recurrence(phi: ast.Formula) -> tuple[ast.Formula, list[ast.Formula], list[ast.Formula]]:
+    """``phi`` without its recurrent conjuncts, their targets, and its invariants: ``(rest, targets, invariants)``.
+
+    A recurrent conjunct is ``G F p`` or ``G F[0,b] p`` with ``p`` propositional (target ``p``), and so is ``F p``
+    (a loop through ``p`` meets it too); an invariant is a conjunct ``G q`` with ``q`` propositional (it stays in
+    ``rest``).
+
+    Examples
+    --------
+    >>> from mitlplan import parse_mitl
+    >>> rest, targets, invariants = recurrence(parse_mitl("G F a & F[0,2] b & G !c & G F[0,5] (d | e) & F f"))
+    >>> str(rest), [str(t) for t in targets], [str(q) for q in invariants]
+    ('F[0,2] b & G !c', ['a', 'd | e', 'f'], ['!c'])
+    >>> str(recurrence(parse_mitl("G F a"))[0])
+    'true'
+    """
+    rest, targets, invariants = [], [], []
+    for c in _conjuncts(phi):
+        if isinstance(c, ast.Eventually) and c.interval == Interval() and _propositional(c.arg):
+            targets.append(c.arg)  # F p: met by a loop through p as well
+            continue
+        if isinstance(c, ast.Always) and c.interval == Interval():
+            if isinstance(c.arg, ast.Eventually) and c.arg.interval.lo == 0 and c.arg.interval.lo_closed and \
+                    _propositional(c.arg.arg):  # fmt: skip
+                targets.append(c.arg.arg)
+                continue
+            if _propositional(c.arg):
+                invariants.append(c.arg)
+        rest.append(c)
+    out = rest[0] if rest else ast.Constant(True)
+    for c in rest[1:]:
+        out = ast.And(out, c)
+    return out, targets, invariants
 
 
 def bounded_reach(phi: ast.Formula) -> Fraction:
@@ -143,7 +200,7 @@ def lasso_word(model: TeamModel, i: int, run: JointRun) -> TimedWord:
     return TimedWord.lasso(prefix=letters[: run.loop_start], loop=letters[run.loop_start :], period=period)
 
 
-def prefix_and_drift_loop(model, automata, *, budget: Budget, formulas: Sequence[ast.Formula], strategy: str,
+def prefix_and_loop(model, automata, *, budget: Budget, formulas: Sequence[ast.Formula], strategy: str,
                           runs_per_agent: int = 20, max_combinations: int = 2000) -> SynthesisOutcome:  # fmt: skip
     """A lasso: the finite joint run of ``strategy`` over :func:`prefix_steps`, then :func:`drift_loop`, checked.
 
@@ -176,47 +233,155 @@ def prefix_and_drift_loop(model, automata, *, budget: Budget, formulas: Sequence
     >>> line = lambda i, c, specs: frozenset(x for x in (c - 1, c, c + 1) if 0 <= x <= 3)
     >>> goal = lambda i, c: frozenset({"goal"}) if c == 3 else frozenset()
     >>> model = TeamModel(("a", "b"), ((1,), (0,)), (0, 3), Fraction(1), line, goal)
-    >>> out = prefix_and_drift_loop(model, None, budget=Budget(None, None), strategy="auto",
-    ...                             formulas=[parse_mitl("F[0,3] goal"), parse_mitl("G[0,3] goal")])
+    >>> out = prefix_and_loop(model, None, budget=Budget(None, None), strategy="auto",
+    ...                       formulas=[parse_mitl("F[0,3] goal"), parse_mitl("G[0,3] goal")])
     >>> out.run, out.stats["prefix_steps"]
     (JointRun(cells=((0, 3), (1, 3), (2, 3), (3, 3)), loop_start=3), 3)
     """
-    from .synthesis import synthesize_team  # (it calls this module)
-
     steps, bounded = prefix_steps(formulas, model.dt)
     stats: dict = {"prefix_steps": steps}
+    options = {"strategy": strategy, "runs_per_agent": runs_per_agent, "max_combinations": max_combinations}
+    split = [recurrence(phi) for phi in formulas]
+    rests = [rest for rest, _t, _q in split]
+    planned = any(targets or invariants for _rest, targets, invariants in split)
+    # first the whole formulas' finite reading over the prefix (G F p then ends the prefix in p, where the drift
+    # often stays); then, for recurrent tasks, the prefix without them and a loop planned to meet them
+    tries = [formulas] + ([rests] if planned and rests != list(formulas) else [])
+    reasons = []
+    for k, prefix_formulas in enumerate(tries):
+        length = steps
+        if k == 0 and planned and len(tries) > 1:  # long enough to reach the recurrent targets from the start
+            length = max(steps, _steps_to_targets(model, model.initial, [t for _r, t, _q in split], budget) or 0)
+        finite, why = _finite_run(model, prefix_formulas, length, budget, **options)
+        if finite is None:
+            reasons.append(f"the prefix search stopped: {why}")
+            continue
+        if finite.run is None:
+            if k == 0 and finite.proven_infeasible and bounded:  # a lasso's first H steps would be such a prefix
+                stats.update(prefix_method=finite.method, why="no finite prefix (proven)")
+                return SynthesisOutcome(None, "finite prefix", proven_infeasible=True, stats=stats)
+            reasons.append("no finite prefix" + (" (proven)" if finite.proven_infeasible else ""))
+            if not (planned and k == len(tries) - 1):
+                continue
+            break
+        stats["prefix_method"] = finite.method
+        prefix = list(finite.run.cells)
+        tail = drift_loop(model, prefix[-1], budget=budget)
+        if tail is not None:
+            cells, back = tail
+            run = JointRun(tuple(prefix[:-1]) + tuple(cells), len(prefix) - 1 + back)
+            failing = _failing(model, formulas, run)
+            if not failing:
+                stats.update(loop_start=run.loop_start, loop_steps=len(run.cells) - run.loop_start)
+                stats["prefix_steps"] = length
+                return SynthesisOutcome(run, f"{finite.method} over {length} steps, then the coupled drift until the "
+                                             "joint cells repeat", stats=stats)  # fmt: skip
+            reasons.append(f"the drift loop breaks the formulas of {', '.join(failing)}")
+        else:
+            reasons.append("the drift found no loop")
+        if planned and k == len(tries) - 1:
+            found = _loop_after(model, formulas, split, prefix, budget, reasons, options)
+            if found is not None:
+                run, length, loop = found
+                stats.update(loop_start=run.loop_start, loop_steps=length, loop_method=loop.method)
+                return SynthesisOutcome(run, f"{finite.method} over {steps} steps, then a loop of {length} steps "
+                                             f"back to the prefix's end ({loop.method})", stats=stats)  # fmt: skip
+    stats["why"] = "; ".join(reasons)
+    return SynthesisOutcome(None, "finite prefix", stats=stats)
+
+
+def _loop_after(model, formulas, split, prefix, budget, reasons, options):
+    """``(lasso, L, loop outcome)`` for the first planned loop after ``prefix`` whose lasso meets the formulas."""
+    for length in _loop_lengths(model, prefix[-1], [targets for _r, targets, _q in split], budget):
+        loop, why = _planned_loop(model, prefix[-1], split, length, budget, **options)
+        if loop is None or loop.run is None:
+            reasons.append(f"no planned loop of {length} steps" + (f" ({why})" if why else ""))
+            continue
+        run = JointRun(tuple(prefix[:-1]) + loop.run.cells[:-1], len(prefix) - 1)
+        failing = _failing(model, formulas, run)
+        if not failing:
+            return run, length, loop
+        reasons.append(f"the planned loop of {length} steps breaks the formulas of {', '.join(failing)}")
+    return None
+
+
+def _failing(model: TeamModel, formulas, run: JointRun) -> list:
+    """The agents whose lasso word breaks their formula (all of them when the lasso is not consistent)."""
+    if consistency_violations(model, run):  # (the drift and the planned loops are consistent: a guard)
+        return list(model.names)
+    return [model.names[i] for i, phi in enumerate(formulas) if not holds(phi, lasso_word(model, i, run))]
+
+
+def _finite_run(model, formulas, horizon, budget, **options) -> tuple[SynthesisOutcome | None, str]:
+    """The finite-horizon synthesis within half of ``budget``'s states and time left (counted in ``budget``); None
+    with the reason when that share ran out (``budget``'s own limits raise)."""
+    from .synthesis import synthesize_team  # (it calls this module)
+
     left = budget.seconds_left()
     sub = budget.share(None if budget.max_states is None else max(1, (budget.max_states - budget.states) // 2),
                        None if left is None else max(0.0, left / 2))  # fmt: skip
     try:
         seconds = sub.seconds_left()  # (a moment after the share was made: it can be a little below 0)
-        finite = synthesize_team(model, formulas, horizon=steps, strategy=strategy, max_states=sub.max_states,
-                                 timeout=None if seconds is None else max(0.0, seconds), runs_per_agent=runs_per_agent,
-                                 max_combinations=max_combinations, progress=budget.progress)  # fmt: skip
+        found = synthesize_team(model, formulas, horizon=horizon, max_states=sub.max_states,
+                                timeout=None if seconds is None else max(0.0, seconds), progress=budget.progress,
+                                **options)  # fmt: skip
     except SearchBudgetExceeded as exc:
         sub.states, sub.edges = exc.stats.get("product_states", 0), exc.stats.get("product_edges", 0)
         budget.take_back(sub)
-        budget.check_time()  # the caller's time is up: say so; otherwise only the prefix's share ran out
-        return SynthesisOutcome(None, "finite prefix", stats={**stats, "why": f"the prefix search stopped: {exc}"})
-    sub.states, sub.edges = finite.stats.get("product_states", 0), finite.stats.get("product_edges", 0)
+        budget.check_time()  # the caller's time is up: say so; otherwise only the share ran out
+        return None, str(exc)
+    sub.states, sub.edges = found.stats.get("product_states", 0), found.stats.get("product_edges", 0)
     budget.take_back(sub)
-    stats["prefix_method"] = finite.method
-    if finite.run is None:
-        proof = finite.proven_infeasible and bounded  # a lasso's first H steps would be such a prefix
-        why = "no finite prefix" + (" (proven)" if finite.proven_infeasible else "")
-        return SynthesisOutcome(None, "finite prefix", proven_infeasible=proof, stats={**stats, "why": why})
-    prefix = list(finite.run.cells)
-    tail = drift_loop(model, prefix[-1], budget=budget)
-    if tail is None:
-        return SynthesisOutcome(None, "finite prefix", stats={**stats, "why": "the drift found no loop"})
-    cells, back = tail
-    run = JointRun(tuple(prefix[:-1]) + tuple(cells), len(prefix) - 1 + back)
-    stats.update(loop_start=run.loop_start, loop_steps=len(run.cells) - run.loop_start)
-    if consistency_violations(model, run):  # (the drift is consistent by construction: a guard)
-        return SynthesisOutcome(None, "finite prefix", stats={**stats, "why": "the drift loop is not consistent"})
-    failing = [model.names[i] for i, phi in enumerate(formulas) if not holds(phi, lasso_word(model, i, run))]
-    if failing:
-        return SynthesisOutcome(None, "finite prefix", stats={**stats, "why": f"the loop breaks the formulas of "
-                                                                           f"{', '.join(failing)}"})  # fmt: skip
-    return SynthesisOutcome(run, f"{finite.method} over {steps} steps, then the coupled drift until the joint cells "
-                                 "repeat", stats=stats)  # fmt: skip
+    return found, ""
+
+
+def _with_home(model: TeamModel, home: tuple) -> TeamModel:
+    """``model`` started at the joint cells ``home``, each agent's own cell there labelled :data:`HOME` too."""
+    cache: dict = {}
+    base = model.label
+
+    def label(i, cell):
+        found = cache.get((i, cell))
+        if found is None:
+            found = cache[(i, cell)] = base(i, cell) | {HOME} if cell == home[i] else base(i, cell)
+        return found
+
+    return replace(model, initial=tuple(home), label=label)
+
+
+def _steps_to_targets(model: TeamModel, start: tuple, targets: list[list], budget: Budget) -> int | None:
+    """The steps the farthest target needs from the joint cells ``start`` (over-approximated reachable cells,
+    neighbours anywhere), at least 1; None when a target is out of reach within ``_MAX_LOOP // 2`` steps."""
+    reach = reachable_cells(replace(model, initial=tuple(start)), _MAX_LOOP // 2, budget=budget)
+    need = 1
+    for i, mine in enumerate(targets):
+        for p in mine:
+            first = next((k for k, cells in enumerate(reach[i])
+                          if any(evaluate_propositional(p, model.label(i, c)) for c in cells)), None)  # fmt: skip
+            if first is None:
+                return None
+            need = max(need, first)
+    return need
+
+
+def _loop_lengths(model: TeamModel, home: tuple, targets: list[list], budget: Budget) -> list[int]:
+    """Loop lengths to try: twice the steps the farthest target needs from ``home``, then twice that; none when a
+    target is out of reach."""
+    need = _steps_to_targets(model, home, targets, budget)
+    return [] if need is None else [n for n in dict.fromkeys((2 * need, 4 * need)) if n <= _MAX_LOOP]
+
+
+def _planned_loop(model, home, split, length, budget, **options) -> tuple[SynthesisOutcome | None, str]:
+    """A joint run of ``length`` steps from ``home`` back to it meeting each agent's recurrent targets and
+    invariants within it (``F[0, L dt] p``, ``G[0, L dt] q``, ``F[L dt, L dt] home``)."""
+    span = length * model.dt
+    back = ast.Eventually(Interval.closed(span, span), ast.Atom(HOME))
+    tasks = []
+    for _rest, targets, invariants in split:
+        task = back
+        for p in targets:
+            task = ast.And(task, ast.Eventually(Interval.closed(0, span), p))
+        for q in invariants:
+            task = ast.And(task, ast.Always(Interval.closed(0, span), q))
+        tasks.append(task)
+    return _finite_run(_with_home(model, home), tasks, length, budget, **options)

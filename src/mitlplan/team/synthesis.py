@@ -733,7 +733,7 @@ def synthesize_team(
             if found is not None and found.run is not None:
                 outcome = found
         if horizon is None and strategy != "centralized":  # lassos: a finite prefix, then the drift (team.lasso)
-            outcome = run_stage("prefix and drift loop", prefix_and_drift_loop, formulas=formulas, strategy=strategy,
+            outcome = run_stage("prefix and loop", prefix_and_loop, formulas=formulas, strategy=strategy,
                                 runs_per_agent=runs_per_agent, max_combinations=max_combinations)  # fmt: skip
         if outcome is None or (outcome.run is None and not outcome.proven_infeasible):
             outcome = run_stage("centralized", centralized, horizon=horizon)
@@ -749,6 +749,6 @@ def synthesize_team(
 from .centralized import _JointProduct, centralized  # noqa: E402, F401
 from .groups import best_response, joint_response  # noqa: E402, F401 - re-exported
 from .individual_runs import paper_steps  # noqa: E402, F401 - re-exported
-from .lasso import prefix_and_drift_loop  # noqa: E402
+from .lasso import prefix_and_loop  # noqa: E402
 from .prioritized import prioritized  # noqa: E402, F401 - re-exported
 from .repair import repair  # noqa: E402
