@@ -249,10 +249,12 @@ def prefix_and_loop(model, automata, *, budget: Budget, formulas: Sequence[ast.F
     tries = [formulas] + ([rests] if planned and rests != list(formulas) else [])
     reasons = []
     for k, prefix_formulas in enumerate(tries):
-        length = steps
-        if k == 0 and planned and len(tries) > 1:  # long enough to reach the recurrent targets from the start
+        length, share = steps, 0.5
+        if k == 0 and planned and len(tries) > 1:  # long enough to reach the recurrent targets from the start; a
+            # smaller share (the finite reading of G F p & G F q asks for p and q at the last sample: often in vain)
             length = max(steps, _steps_to_targets(model, model.initial, [t for _r, t, _q in split], budget) or 0)
-        finite, why = _finite_run(model, prefix_formulas, length, budget, **options)
+            share = 0.125
+        finite, why = _finite_run(model, prefix_formulas, length, budget, share=share, **options)
         if finite is None:
             reasons.append(f"the prefix search stopped: {why}")
             continue
@@ -312,14 +314,15 @@ def _failing(model: TeamModel, formulas, run: JointRun) -> list:
     return [model.names[i] for i, phi in enumerate(formulas) if not holds(phi, lasso_word(model, i, run))]
 
 
-def _finite_run(model, formulas, horizon, budget, **options) -> tuple[SynthesisOutcome | None, str]:
-    """The finite-horizon synthesis within half of ``budget``'s states and time left (counted in ``budget``); None
-    with the reason when that share ran out (``budget``'s own limits raise)."""
+def _finite_run(model, formulas, horizon, budget, *, share: float = 0.5,
+                **options) -> tuple[SynthesisOutcome | None, str]:  # fmt: skip
+    """The finite-horizon synthesis within ``share`` of ``budget``'s states and time left (counted in ``budget``);
+    None with the reason when that share ran out (``budget``'s own limits raise)."""
     from .synthesis import synthesize_team  # (it calls this module)
 
     left = budget.seconds_left()
-    sub = budget.share(None if budget.max_states is None else max(1, (budget.max_states - budget.states) // 2),
-                       None if left is None else max(0.0, left / 2))  # fmt: skip
+    states = None if budget.max_states is None else max(1, int((budget.max_states - budget.states) * share))
+    sub = budget.share(states, None if left is None else max(0.0, left * share))
     try:
         seconds = sub.seconds_left()  # (a moment after the share was made: it can be a little below 0)
         found = synthesize_team(model, formulas, horizon=horizon, max_states=sub.max_states,
