@@ -385,10 +385,10 @@ def paper_example(timeout: float) -> None:
         {**data["agents"][1], "services": ["red", "black"], "formula": "G F red & G !black"},
         {**data["agents"][2], "services": ["black", "yellow"], "formula": "G F black & G F yellow"}]}  # fmt: skip
     print("== the paper's workspace and agents with recurrent tasks (G F green & G F orange; G F red & G !black; "
-          "G F black & G F yellow), infinite runs")
+          f"G F black & G F yellow), infinite runs, timeout {6 * timeout:g} s")
     for strategy in ("auto", "centralized"):
         t0 = time.perf_counter()
-        r = run_strategy(parse_scenario(patrol).problem(), strategy, 3 * timeout)
+        r = run_strategy(parse_scenario(patrol).problem(), strategy, 6 * timeout)
         total = time.perf_counter() - t0
         stages = ", ".join(f"{k} {v:.3f}" for k, v in r["stages"].items())
         print(f"  {strategy:<12} {r['status']:<16} verified={r['verified']!s:<5} end-to-end {total:6.2f} s, "

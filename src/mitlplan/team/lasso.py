@@ -18,8 +18,8 @@ truth on an infinite word is decided by the positions up to their time horizon. 
    ``p`` at the last sample) and met by a loop instead. From the prefix's last joint cells, the chosen finite
    strategy plans a joint run of ``L`` steps in which each agent meets ``F[0, L dt] p`` for each of its recurrent
    targets and ``G[0, L dt] q`` for each of its invariants (conjuncts ``G q``), and is back in its own cell at
-   ``L dt``; the run then loops from its end to its start. ``L`` is twice the number of steps the farthest target
-   needs (from the agents' reachable cells), then twice that.
+   ``L dt``; the run then loops from its end to its start. ``L`` is four times the steps one agent's targets need
+   in all (from the agents' reachable cells), then half that.
 4. **Check.** The lasso is returned only when it is consistent (Def. consistent_runs, the closing step included) and
    every agent's lasso word satisfies its formula (:func:`~mitlplan.logic.semantics.holds`), which a formula with
    an unbounded part (``G !obs``, ``G F a``) may not; then the caller searches the product itself.
@@ -352,26 +352,30 @@ def _with_home(model: TeamModel, home: tuple) -> TeamModel:
     return replace(model, initial=tuple(home), label=label)
 
 
-def _steps_to_targets(model: TeamModel, start: tuple, targets: list[list], budget: Budget) -> int | None:
+def _steps_to_targets(model: TeamModel, start: tuple, targets: list[list], budget: Budget, *,
+                      total: bool = False) -> int | None:  # fmt: skip
     """The steps the farthest target needs from the joint cells ``start`` (over-approximated reachable cells,
-    neighbours anywhere), at least 1; None when a target is out of reach within ``_MAX_LOOP // 2`` steps."""
+    neighbours anywhere), or with ``total`` the largest sum over one agent's targets; at least 1; None when a target
+    is out of reach within ``_MAX_LOOP // 2`` steps."""
     reach = reachable_cells(replace(model, initial=tuple(start)), _MAX_LOOP // 2, budget=budget)
     need = 1
     for i, mine in enumerate(targets):
+        mine_steps = []
         for p in mine:
             first = next((k for k, cells in enumerate(reach[i])
                           if any(evaluate_propositional(p, model.label(i, c)) for c in cells)), None)  # fmt: skip
             if first is None:
                 return None
-            need = max(need, first)
+            mine_steps.append(first)
+        need = max(need, sum(mine_steps) if total else max(mine_steps, default=0))
     return need
 
 
 def _loop_lengths(model: TeamModel, home: tuple, targets: list[list], budget: Budget) -> list[int]:
-    """Loop lengths to try: twice the steps the farthest target needs from ``home``, then twice that; none when a
-    target is out of reach."""
-    need = _steps_to_targets(model, home, targets, budget)
-    return [] if need is None else [n for n in dict.fromkeys((2 * need, 4 * need)) if n <= _MAX_LOOP]
+    """Loop lengths to try: four times the steps one agent's targets need in all from ``home`` (room for a tour out
+    to each and back), then half that; none when a target is out of reach."""
+    need = _steps_to_targets(model, home, targets, budget, total=True)
+    return [] if need is None else [n for n in dict.fromkeys((min(4 * need, _MAX_LOOP), 2 * need)) if n <= _MAX_LOOP]
 
 
 def _planned_loop(model, home, split, length, budget, **options) -> tuple[SynthesisOutcome | None, str]:
