@@ -164,3 +164,24 @@ def test_a_recurrent_task_gets_a_loop_planned_back_to_the_prefix_end():
         assert oracle_holds(report.formula, report.word)
     loop_labels = [problem.team_model().label(0, c[0]) for c in run.cells[run.loop_start :]]
     assert any("a" in lab for lab in loop_labels) and not any("b" in lab for lab in loop_labels)
+
+
+def test_the_loop_home_marker_never_clashes_with_a_service():
+    """A service named like the loop's home marker: the marker takes another name, the service keeps its meaning."""
+    from mitlplan.team.lasso import HOME, _home_marker, _with_home
+
+    assert _home_marker([parse_mitl("G F a")]) == HOME
+    assert _home_marker([parse_mitl(f"G F {HOME} & F {HOME}_1")]) == f"{HOME}_2"
+    data = _data("two_agents")
+    data["horizon"] = None
+    data["regions"][0]["services"] = ["a", HOME]
+    data["agents"][0]["services"] = ["a", HOME]
+    data["agents"][0]["formula"] = f"G F {HOME}"
+    problem = parse_scenario(data).problem()
+    model = problem.team_model()
+    marked = _with_home(model, model.initial, "_home_1")
+    assert "_home_1" in marked.label(0, model.initial[0]) and HOME in model.label(0, 0) and HOME in marked.label(0, 0)
+    plan = synthesize(problem, timeout=60)
+    assert plan.status == "solved" and plan.verified
+    loop = plan.run.cells[plan.run.loop_start :]
+    assert any(HOME in model.label(0, c[0]) for c in loop)  # the service, visited again and again

@@ -338,15 +338,23 @@ def _finite_run(model, formulas, horizon, budget, *, share: float = 0.5,
     return found, ""
 
 
-def _with_home(model: TeamModel, home: tuple) -> TeamModel:
-    """``model`` started at the joint cells ``home``, each agent's own cell there labelled :data:`HOME` too."""
+def _home_marker(formulas) -> str:
+    """:data:`HOME`, or ``HOME_1``, ... : the first that no formula mentions (a service may have any name)."""
+    used = {node.name for phi in formulas for node in phi.walk() if isinstance(node, ast.Atom)}
+    return next(name for name in (HOME, *(f"{HOME}_{k}" for k in range(1, len(used) + 2))) if name not in used)
+
+
+def _with_home(model: TeamModel, home: tuple, marker: str) -> TeamModel:
+    """``model`` started at the joint cells ``home``, where each agent's own cell, and only that cell, is labelled
+    ``marker`` (a service of that name elsewhere is hidden: no formula mentions it)."""
     cache: dict = {}
     base = model.label
 
     def label(i, cell):
         found = cache.get((i, cell))
         if found is None:
-            found = cache[(i, cell)] = base(i, cell) | {HOME} if cell == home[i] else base(i, cell)
+            own = base(i, cell) - {marker}
+            found = cache[(i, cell)] = own | {marker} if cell == home[i] else own
         return found
 
     return replace(model, initial=tuple(home), label=label)
@@ -382,7 +390,8 @@ def _planned_loop(model, home, split, length, budget, **options) -> tuple[Synthe
     """A joint run of ``length`` steps from ``home`` back to it meeting each agent's recurrent targets and
     invariants within it (``F[0, L dt] p``, ``G[0, L dt] q``, ``F[L dt, L dt] home``)."""
     span = length * model.dt
-    back = ast.Eventually(Interval.closed(span, span), ast.Atom(HOME))
+    marker = _home_marker([phi for rest, targets, invariants in split for phi in (rest, *targets, *invariants)])
+    back = ast.Eventually(Interval.closed(span, span), ast.Atom(marker))
     tasks = []
     for _rest, targets, invariants in split:
         task = back
@@ -391,4 +400,4 @@ def _planned_loop(model, home, split, length, budget, **options) -> tuple[Synthe
         for q in invariants:
             task = ast.And(task, ast.Always(Interval.closed(0, span), q))
         tasks.append(task)
-    return _finite_run(_with_home(model, home), tasks, length, budget, **options)
+    return _finite_run(_with_home(model, home, marker), tasks, length, budget, **options)
