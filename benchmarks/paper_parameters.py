@@ -61,7 +61,8 @@ def certified(run_lam: float | None) -> None:
 
     s = CoupledSystem(3, [(0, 1), (1, 2)], v_max=10)
     print(f"lambda_2 {s.lambda2:.6g}, K_2 {s.K2:.6g}, ||D^T|| {s.incidence_norm:.6g}")
-    print(check_parameters(s, R=10, lam=0.6, dmax=math.sqrt(2), dt=0.2))
+    starts = [[-6, 0], [0, 6], [6, 0]]  # the paper's start points: ||D^T x0|| = 12
+    print(check_parameters(s, R=10, lam=0.6, dmax=math.sqrt(2), dt=0.2, x0=starts))
     for bound, R in (("theorem1", 120.001), ("edge_laplacian", 30.0)):
         for lam in (0.0, 0.3, 0.6):
             b = abstraction_bounds(s, R, lam, bound=bound)
