@@ -62,7 +62,7 @@ def test_the_paper_example_with_infinite_runs_is_a_prefix_then_the_drift():
 
 
 @settings(max_examples=60, deadline=None)
-@given(line_problems(), st.sampled_from(["", "G !bad", "G F g", "F g", "G F g & G !bad"]))
+@given(line_problems(), st.sampled_from(["", "G !bad", "G F g", "F g", "G F g & G !bad", "G (g -> F[0,2] !g) & G F g"]))
 def test_lassos_from_a_finite_prefix_are_sound_and_found_where_the_product_has_one(case, extra):
     """On small line models, every strategy's lasso (a prefix and the drift, else the product search) is consistent
     and satisfies each formula by the brute-force oracle, and one is found exactly when the complete product

@@ -17,9 +17,9 @@ truth on an infinite word is decided by the positions up to their time horizon. 
    and ``F p``, ``p`` propositional) are left out of the prefix's formula (the finite reading of ``G F p`` asks for
    ``p`` at the last sample) and met by a loop instead. From the prefix's last joint cells, the chosen finite
    strategy plans a joint run of ``L`` steps in which each agent meets ``F[0, L dt] p`` for each of its recurrent
-   targets and ``G[0, L dt] q`` for each of its invariants (conjuncts ``G q``), and is back in its own cell at
-   ``L dt``; the run then loops from its end to its start. ``L`` is four times the steps one agent's targets need
-   in all (from the agents' reachable cells), then half that.
+   targets and ``G[0, L dt] q`` for each of its invariants (conjuncts ``G q``, ``q`` bounded), and is back in its
+   own cell at ``L dt``; the run then loops from its end to its start. ``L`` is four times the steps one agent's
+   targets need in all (from the agents' reachable cells), then half that.
 4. **Check.** The lasso is returned only when it is consistent (Def. consistent_runs, the closing step included) and
    every agent's lasso word satisfies its formula (:func:`~mitlplan.logic.semantics.holds`), which a formula with
    an unbounded part (``G !obs``, ``G F a``) may not; then the caller searches the product itself.
@@ -63,8 +63,8 @@ def recurrence(phi: ast.Formula) -> tuple[ast.Formula, list[ast.Formula], list[a
     """``phi`` without its recurrent conjuncts, their targets, and its invariants: ``(rest, targets, invariants)``.
 
     A recurrent conjunct is ``G F p`` or ``G F[0,b] p`` with ``p`` propositional (target ``p``), and so is ``F p``
-    (a loop through ``p`` meets it too); an invariant is a conjunct ``G q`` with ``q`` propositional (it stays in
-    ``rest``).
+    (a loop through ``p`` meets it too); an invariant is a conjunct ``G q`` with ``q`` of bounded horizon
+    (``G !obs``, ``G (r -> F[0,3] s)``; it stays in ``rest``).
 
     Examples
     --------
@@ -72,6 +72,8 @@ def recurrence(phi: ast.Formula) -> tuple[ast.Formula, list[ast.Formula], list[a
     >>> rest, targets, invariants = recurrence(parse_mitl("G F a & F[0,2] b & G !c & G F[0,5] (d | e) & F f"))
     >>> str(rest), [str(t) for t in targets], [str(q) for q in invariants]
     ('F[0,2] b & G !c', ['a', 'd | e', 'f'], ['!c'])
+    >>> [str(q) for q in recurrence(parse_mitl("G (r -> F[0,3] s) & G F a"))[2]]
+    ['r -> F[0,3] s']
     >>> str(recurrence(parse_mitl("G F a"))[0])
     'true'
     """
@@ -85,7 +87,7 @@ def recurrence(phi: ast.Formula) -> tuple[ast.Formula, list[ast.Formula], list[a
                     _propositional(c.arg.arg):  # fmt: skip
                 targets.append(c.arg.arg)
                 continue
-            if _propositional(c.arg):
+            if ast.horizon(c.arg) is not None:  # G q, G (r -> F[0,b] s), ...: kept by the loop too
                 invariants.append(c.arg)
         rest.append(c)
     out = rest[0] if rest else ast.Constant(True)
