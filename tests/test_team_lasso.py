@@ -185,3 +185,14 @@ def test_the_loop_home_marker_never_clashes_with_a_service():
     assert plan.status == "solved" and plan.verified
     loop = plan.run.cells[plan.run.loop_start :]
     assert any(HOME in model.label(0, c[0]) for c in loop)  # the service, visited again and again
+
+
+def test_the_patrol_example_on_the_papers_workspace():
+    """examples/patrol_paper.yaml: three agents with recurrent tasks; the joint lasso search alone finds nothing in
+    60 s (docs/benchmarks.md), the planned loop gives a verified lasso."""
+    scenario = load_scenario("examples/patrol_paper.yaml")
+    plan = synthesize(scenario.problem(), **scenario.synthesis_options())
+    assert plan.status == "solved" and plan.verified, plan.verification
+    assert "then a loop of" in plan.method
+    for report in plan.agents:
+        assert oracle_holds(report.formula, report.word)
