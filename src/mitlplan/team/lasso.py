@@ -59,12 +59,14 @@ def _propositional(phi: ast.Formula) -> bool:
     return not any(isinstance(node, ast.Temporal) for node in phi.walk())
 
 
-def recurrence(phi: ast.Formula) -> tuple[ast.Formula, list[ast.Formula], list[ast.Formula]]:
+def recurrence(phi: ast.Formula, dt: Fraction | None = None) -> tuple[ast.Formula, list[ast.Formula],
+                                                                      list[ast.Formula]]:  # fmt: skip
     """``phi`` without its recurrent conjuncts, their targets, and its invariants: ``(rest, targets, invariants)``.
 
     A recurrent conjunct is ``G F p`` or ``G F[0,b] p`` with ``p`` propositional (target ``p``), and so is ``F p``
     (a loop through ``p`` meets it too); an invariant is a conjunct ``G q`` with ``q`` of bounded horizon
-    (``G !obs``, ``G (r -> F[0,3] s)``; it stays in ``rest``).
+    (``G !obs``, ``G (r -> F[0,3] s)``; it stays in ``rest``). With the step ``dt``, ``G F[0,b] p`` with ``b < dt``
+    sees one sample only, so it is the invariant ``G F[0,b] p`` (that is, ``G p``), not a target.
 
     Examples
     --------
@@ -74,6 +76,8 @@ def recurrence(phi: ast.Formula) -> tuple[ast.Formula, list[ast.Formula], list[a
     ('F[0,2] b & G !c', ['a', 'd | e', 'f'], ['!c'])
     >>> [str(q) for q in recurrence(parse_mitl("G (r -> F[0,3] s) & G F a"))[2]]
     ['r -> F[0,3] s']
+    >>> [[str(f) for f in part] for part in recurrence(parse_mitl("G F[0,0.1] a"), Fraction(1, 5))[1:]]
+    [[], ['F[0,0.1] a']]
     >>> str(recurrence(parse_mitl("G F a"))[0])
     'true'
     """
@@ -83,8 +87,9 @@ def recurrence(phi: ast.Formula) -> tuple[ast.Formula, list[ast.Formula], list[a
             targets.append(c.arg)  # F p: met by a loop through p as well
             continue
         if isinstance(c, ast.Always) and c.interval == Interval():
-            if isinstance(c.arg, ast.Eventually) and c.arg.interval.lo == 0 and c.arg.interval.lo_closed and \
-                    _propositional(c.arg.arg):  # fmt: skip
+            window = c.arg.interval if isinstance(c.arg, ast.Eventually) else None
+            if window is not None and window.lo == 0 and window.lo_closed and _propositional(c.arg.arg) and not (
+                    dt is not None and window.hi is not None and window.hi < dt):  # fmt: skip
                 targets.append(c.arg.arg)
                 continue
             if ast.horizon(c.arg) is not None:  # G q, G (r -> F[0,b] s), ...: kept by the loop too
@@ -243,7 +248,7 @@ def prefix_and_loop(model, automata, *, budget: Budget, formulas: Sequence[ast.F
     steps, bounded = prefix_steps(formulas, model.dt)
     stats: dict = {"prefix_steps": steps}
     options = {"strategy": strategy, "runs_per_agent": runs_per_agent, "max_combinations": max_combinations}
-    split = [recurrence(phi) for phi in formulas]
+    split = [recurrence(phi, model.dt) for phi in formulas]
     rests = [rest for rest, _t, _q in split]
     planned = any(targets or invariants for _rest, targets, invariants in split)
     # first the whole formulas' finite reading over the prefix (G F p then ends the prefix in p, where the drift
