@@ -94,3 +94,14 @@ def test_no_replan_without_new_failed_transitions_or_time():
     failing = SimpleNamespace(run=plan.run, simulation=SimpleNamespace(input_ratio=np.ones((1, 2)) * 3, exits=()),
                               verified=False, stats={}, verification=())  # fmt: skip
     assert replan_until_verified(failing, model, search=search, verify=None, timeout=0, first_seconds=0) is failing
+
+
+def test_a_lasso_plan_that_cuts_a_corner_is_replanned_too():
+    """Infinite runs: the failed step of the first lasso (its prefix, or a loop step in either simulated period) is
+    left out, and the new lasso is verified."""
+    problem = parse_scenario({**USHAPE, "horizon": None}).problem()
+    plan = synthesize(problem, timeout=60)
+    assert plan.status == "solved" and plan.verified, plan.verification
+    assert plan.run.loop_start is not None
+    assert any("leaves the workspace" in f for f in plan.stats["first_plan_failures"])
+    assert plan.stats["replans"][-1]["verified"] and plan.simulation.exits == ()
