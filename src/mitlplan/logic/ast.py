@@ -11,6 +11,7 @@ Precedence, loosest first: ``<->`` < ``->`` < ``|`` < ``&`` < ``U``/``R`` < unar
 from __future__ import annotations
 
 import re
+from collections.abc import Iterable
 from dataclasses import dataclass
 from fractions import Fraction
 
@@ -563,6 +564,35 @@ def atoms(phi: Formula) -> frozenset[str]:
     if not isinstance(phi, Formula):
         raise TypeError(f"not a formula: {phi!r} (see parse_mitl)")
     return frozenset(node.name for node in phi.walk() if isinstance(node, Atom))
+
+
+def conjuncts(phi: Formula) -> list[Formula]:
+    """The top-level conjuncts of ``phi``, left to right (``[phi]`` when it is not a conjunction).
+
+    Examples
+    --------
+    >>> from mitlplan import parse_mitl
+    >>> [str(c) for c in conjuncts(parse_mitl("F a & (G b & c)"))], [str(c) for c in conjuncts(parse_mitl("a | b"))]
+    (['F a', 'G b', 'c'], ['a | b'])
+    """
+    if isinstance(phi, And):
+        return conjuncts(phi.left) + conjuncts(phi.right)
+    return [phi]
+
+
+def conjunction(parts: Iterable[Formula]) -> Formula:
+    """``p1 & p2 & ...`` of ``parts`` (``true`` for none): the inverse of :func:`conjuncts`.
+
+    Examples
+    --------
+    >>> from mitlplan import parse_mitl
+    >>> str(conjunction(conjuncts(parse_mitl("F a & G b & c")))), str(conjunction([]))
+    ('F a & G b & c', 'true')
+    """
+    out: Formula | None = None
+    for part in parts:
+        out = part if out is None else And(out, part)
+    return Constant(True) if out is None else out
 
 
 def horizon(phi: Formula) -> Fraction | None:

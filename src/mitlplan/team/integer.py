@@ -41,7 +41,7 @@ import numpy as np
 
 from ..abstraction.transitions import ball, transition_coefficients
 from ..errors import ScenarioError, SearchBudgetExceeded
-from ..logic.ast import Always, And, Atom, Constant, Eventually, Formula, Not, nnf
+from ..logic.ast import Always, Atom, Constant, Eventually, Formula, Not, conjuncts, nnf
 from ..logic.simplify import simplify
 from .synthesis import JointRun, SynthesisOutcome, consistency_violations
 
@@ -57,13 +57,7 @@ _MAX_SOLVES = 100
 def _conjuncts(phi: Formula) -> list[Formula]:
     """The conjuncts of ``phi`` after simplification and negation normal form (so ``!F_I a`` is ``G_I !a``, and a
     conjunct ``true`` drops out)."""
-    return _parts(nnf(simplify(phi)))
-
-
-def _parts(phi: Formula) -> list[Formula]:
-    if isinstance(phi, And):
-        return _parts(phi.left) + _parts(phi.right)
-    return [] if isinstance(phi, Constant) and phi.value else [phi]
+    return [c for c in conjuncts(nnf(simplify(phi))) if c != Constant(True)]
 
 
 def _task(part: Formula) -> tuple[str, Formula] | None:

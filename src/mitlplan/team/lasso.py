@@ -39,7 +39,7 @@ from ..errors import SearchBudgetExceeded
 from ..logic import ast
 from ..logic.interval import Interval
 from ..logic.semantics import holds
-from ..logic.simplify import evaluate_propositional
+from ..logic.simplify import evaluate_propositional, is_propositional
 from ..logic.words import TimedWord
 from ..wts.search import Budget
 from .synthesis import JointRun, SynthesisOutcome, TeamModel, consistency_violations, reachable_cells
@@ -47,16 +47,6 @@ from .synthesis import JointRun, SynthesisOutcome, TeamModel, consistency_violat
 _MAX_TAIL = 10_000  # most drift steps after the prefix before giving up on a repeat
 _MAX_LOOP = 200  # most steps of a planned loop
 HOME = "_home"  # the proposition of an agent's own cell at the loop's start, for the planned loop
-
-
-def _conjuncts(phi: ast.Formula) -> list[ast.Formula]:
-    if isinstance(phi, ast.And):
-        return _conjuncts(phi.left) + _conjuncts(phi.right)
-    return [phi]
-
-
-def _propositional(phi: ast.Formula) -> bool:
-    return not any(isinstance(node, ast.Temporal) for node in phi.walk())
 
 
 def recurrence(phi: ast.Formula, dt: Fraction | None = None) -> tuple[ast.Formula, list[ast.Formula],
@@ -82,23 +72,20 @@ def recurrence(phi: ast.Formula, dt: Fraction | None = None) -> tuple[ast.Formul
     'true'
     """
     rest, targets, invariants = [], [], []
-    for c in _conjuncts(phi):
-        if isinstance(c, ast.Eventually) and c.interval == Interval() and _propositional(c.arg):
+    for c in ast.conjuncts(phi):
+        if isinstance(c, ast.Eventually) and c.interval == Interval() and is_propositional(c.arg):
             targets.append(c.arg)  # F p: met by a loop through p as well
             continue
         if isinstance(c, ast.Always) and c.interval == Interval():
             window = c.arg.interval if isinstance(c.arg, ast.Eventually) else None
-            if window is not None and window.lo == 0 and window.lo_closed and _propositional(c.arg.arg) and not (
+            if window is not None and window.lo == 0 and window.lo_closed and is_propositional(c.arg.arg) and not (
                     dt is not None and window.hi is not None and window.hi < dt):  # fmt: skip
                 targets.append(c.arg.arg)
                 continue
             if ast.horizon(c.arg) is not None:  # G q, G (r -> F[0,b] s), ...: kept by the loop too
                 invariants.append(c.arg)
         rest.append(c)
-    out = rest[0] if rest else ast.Constant(True)
-    for c in rest[1:]:
-        out = ast.And(out, c)
-    return out, targets, invariants
+    return ast.conjunction(rest), targets, invariants
 
 
 def bounded_reach(phi: ast.Formula) -> Fraction:
@@ -347,7 +334,7 @@ def _finite_run(model, formulas, horizon, budget, *, share: float = 0.5,
 
 def _home_marker(formulas) -> str:
     """:data:`HOME`, or ``HOME_1``, ... : the first that no formula mentions (a service may have any name)."""
-    used = {node.name for phi in formulas for node in phi.walk() if isinstance(node, ast.Atom)}
+    used = frozenset().union(*map(ast.atoms, formulas))
     return next(name for name in (HOME, *(f"{HOME}_{k}" for k in range(1, len(used) + 2))) if name not in used)
 
 

@@ -23,13 +23,6 @@ from ..logic.simplify import evaluate_propositional, is_propositional, simplify
 from .wts import WTS
 
 
-def _conjuncts(phi: ast.Formula) -> list[ast.Formula]:
-    """The top-level conjuncts of ``phi`` (``phi`` itself when it is not a conjunction)."""
-    if isinstance(phi, ast.And):
-        return _conjuncts(phi.left) + _conjuncts(phi.right)
-    return [phi]
-
-
 def recurrent_goals(phi: ast.Formula) -> list[ast.Formula]:
     """Propositional goals ``p`` that every lasso satisfying ``phi`` visits in its loop: conjuncts ``G_I F_J p``
     (``I``, ``J`` unbounded), also with several ``F`` under one ``G`` (``G (F p & F q)``), after simplification.
@@ -41,9 +34,9 @@ def recurrent_goals(phi: ast.Formula) -> list[ast.Formula]:
     ['r1', 'r2', 'r3']
     """
     out = []
-    for c in _conjuncts(ast.nnf(simplify(phi))):
+    for c in ast.conjuncts(ast.nnf(simplify(phi))):
         if isinstance(c, ast.Always) and c.interval.hi is None:
-            for f in _conjuncts(c.arg):
+            for f in ast.conjuncts(c.arg):
                 if isinstance(f, ast.Eventually) and f.interval.hi is None and is_propositional(f.arg):
                     out.append(f.arg)
     return out
@@ -60,7 +53,7 @@ def bounded_goals(phi: ast.Formula) -> list[tuple[ast.Formula, ast.Formula, ast.
     [('F[10,20] r4', 'r4'), ('a U[0,3] b', 'b')]
     """
     out = []
-    for conjunct in _conjuncts(ast.nnf(simplify(phi))):
+    for conjunct in ast.conjuncts(ast.nnf(simplify(phi))):
         if isinstance(conjunct, ast.Eventually | ast.Until) and conjunct.interval.hi is not None:
             goal = conjunct.arg if isinstance(conjunct, ast.Eventually) else conjunct.right
             if is_propositional(goal):
