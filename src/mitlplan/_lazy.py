@@ -10,20 +10,29 @@ Getter = Callable[[str], object]
 Lister = Callable[[], list[str]]
 
 
-def lazy_attributes(package: str, table: Mapping[str, str], namespace: Mapping[str, object]) -> tuple[Getter, Lister]:
+def lazy_attributes(package: str, table: Mapping[str, str], namespace: Mapping[str, object], *,
+                    owner: str | None = None) -> tuple[Getter, Lister]:  # fmt: skip
     """``(__getattr__, __dir__)`` for ``package``: ``name`` comes from submodule ``table[name]`` (relative).
+
+    ``owner`` is the module they are for when it is not ``package`` itself (a module of ``package`` offering
+    names of a sibling that imports it), for the message of a missing name.
 
     Examples
     --------
     >>> getattr_, dir_ = lazy_attributes("mitlplan", {"parse_mitl": "logic.parser"}, {})
     >>> getattr_("parse_mitl").__name__, "parse_mitl" in dir_()
     ('parse_mitl', True)
+    >>> getattr_, _ = lazy_attributes("mitlplan.logic", {}, {}, owner="mitlplan.logic.ast")
+    >>> getattr_("nothing")
+    Traceback (most recent call last):
+    ...
+    AttributeError: module 'mitlplan.logic.ast' has no attribute 'nothing'
     """
 
     def __getattr__(name: str) -> object:
         if name in table:
             return getattr(importlib.import_module(f".{table[name]}", package), name)
-        raise AttributeError(f"module {package!r} has no attribute {name!r}")
+        raise AttributeError(f"module {owner or package!r} has no attribute {name!r}")
 
     def __dir__() -> list[str]:
         return sorted(set(namespace) | set(table))

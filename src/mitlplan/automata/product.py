@@ -37,6 +37,7 @@ from collections.abc import Hashable, Iterable
 from fractions import Fraction
 from typing import Any
 
+from .._lazy import lazy_attributes
 from ..errors import WTSError, warn_user
 from ..exact import common_denominator, format_fraction
 from ..logic.words import TimedWord
@@ -677,16 +678,9 @@ def accepts(tba: TBA, word: TimedWord, *, caps: str = "clock") -> bool:
         return search_accepting_run_tba(system, tba, max_states=None, caps=caps).run is not None
 
 
-_MOVED = ("ExplicitProduct", "explore_product", "product_to_dot")  # to mitlplan.automata.explicit
+# the stored explicit product moved to mitlplan.automata.explicit, which imports this module: its names are still
+# offered here, loaded on first use
+_MOVED = dict.fromkeys(("ExplicitProduct", "explore_product", "product_to_dot"), "explicit")
 __all__ = ["CAPS", "TBAProduct", "accepts", "find_accepting_run_tba", "make_product", "search_accepting_run_tba",
            "word_as_wts", *_MOVED]  # fmt: skip
-
-
-def __getattr__(name: str):
-    """The stored explicit product's names, still importable from here (loaded on first use: that module imports
-    this one)."""
-    if name in _MOVED:
-        from . import explicit
-
-        return getattr(explicit, name)
-    raise AttributeError(f"module {__name__!r} has no attribute {name!r}")
+__getattr__, __dir__ = lazy_attributes("mitlplan.automata", _MOVED, globals(), owner=__name__)

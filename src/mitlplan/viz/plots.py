@@ -27,6 +27,7 @@ from functools import lru_cache
 
 import numpy as np
 
+from .._lazy import lazy_attributes
 from ..exact import format_fraction
 
 KINDS = ("plan", "workspace", "reach", "timing", "inputs")
@@ -644,15 +645,8 @@ def plot_reach(plan, ax=None, *, agents=None, reach=None, horizon: int | None = 
 
 # the timing and input figures live in their own module, which imports the helpers above: their names are
 # available here too, loaded on first use (an import at the top of either module would be a cycle)
-_TIMING = ("Obligation", "obligations", "plot_inputs", "plot_timing")
-
-
-def __getattr__(name: str):
-    if name in _TIMING:
-        from . import timing
-
-        return getattr(timing, name)
-    raise AttributeError(f"module {__name__!r} has no attribute {name!r}")
+_TIMING = dict.fromkeys(("Obligation", "obligations", "plot_inputs", "plot_timing"), "timing")
+__getattr__, __dir__ = lazy_attributes("mitlplan.viz", _TIMING, globals(), owner=__name__)
 
 
 # --------------------------------------------------------------------------------------------- dispatch
@@ -702,10 +696,8 @@ def plot_team_plan(plan, kind: str = "plan", ax=None, **kwargs):
         plotter = _PLOTTERS[kind]
     except KeyError:
         raise ValueError(f"kind must be one of {', '.join(map(repr, KINDS))}, got {kind!r}") from None
-    if isinstance(plotter, str):
-        from . import timing
-
-        plotter = getattr(timing, plotter)
+    if isinstance(plotter, str):  # a figure of mitlplan.viz.timing
+        plotter = __getattr__(plotter)
     return plotter(plan, ax, **kwargs)
 
 
