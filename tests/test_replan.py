@@ -7,7 +7,7 @@ import numpy as np
 
 from mitlplan.io.scenario import parse_scenario
 from mitlplan.team.plan import synthesize
-from mitlplan.team.replan import MAX_REPLANS, failed_transitions, plan_cells, replan_until_verified
+from mitlplan.team.replan import MAX_REPLANS, failed_transitions, replan_until_verified
 from mitlplan.team.synthesis import JointRun, SynthesisOutcome, TeamModel
 
 # a U-shaped workspace: the first plan's straight step from the left arm towards the goal cuts the inner corner
@@ -42,7 +42,7 @@ def test_a_plan_that_cuts_a_corner_of_the_workspace_is_replanned_without_that_st
     first = synthesize_team(model, [a.formula for a in problem.agents], horizon=problem.horizon)
     failed = verify_run(problem, first.run, model=model)
     assert not failed.verified
-    left_out = failed_transitions(model, plan_cells(failed), failed.simulation)
+    left_out = failed_transitions(model, failed.run.closed_loop_cells(), failed.simulation)
     assert left_out
     steps = set()
     for k in range(plan.run.steps):  # the verified plan takes none of the first plan's failed transitions

@@ -204,6 +204,43 @@ class TimedWord:
         return cls(head, cycle, p)
 
     @classmethod
+    def sampled(cls, labels: Iterable[object], step: object, loop_start: int | None = None) -> TimedWord:
+        """The word of ``labels`` sampled every ``step`` from time 0: finite, or with ``loop_start`` a lasso whose
+        loop ``labels[loop_start:]`` repeats with period ``(len(labels) - loop_start) * step``.
+
+        Parameters
+        ----------
+        labels : iterable
+            The label sets, one per sample.
+        step : object
+            The time between samples (read exactly).
+        loop_start : int, optional
+            The sample the word loops back to after the last (None: a finite word).
+
+        Returns
+        -------
+        TimedWord
+            The word.
+
+        Examples
+        --------
+        >>> w = TimedWord.sampled([{"a"}, set(), {"b"}], "0.5", loop_start=1)
+        >>> [(sorted(lab), str(t)) for lab, t in w.letters(5)]
+        [(['a'], '0'), ([], '1/2'), (['b'], '1'), ([], '3/2'), (['b'], '2')]
+        >>> TimedWord.sampled([{"a"}], 1).is_finite
+        True
+        """
+        try:
+            dt = to_fraction(step, what="step")
+        except TimeValueError as exc:
+            raise WordError(str(exc)) from None
+        letters = [(lab, k * dt) for k, lab in enumerate(labels)]
+        if loop_start is None:
+            return cls.finite(letters)
+        period = (len(letters) - loop_start) * dt
+        return cls.lasso(prefix=letters[:loop_start], loop=letters[loop_start:], period=period)
+
+    @classmethod
     def from_json(cls, data: object) -> TimedWord:
         """Read ``{"prefix": [[labels, time], ...], "loop": [...], "period": P}``; no loop means a finite word.
 

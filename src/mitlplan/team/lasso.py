@@ -189,9 +189,7 @@ def drift_loop(model: TeamModel, start: tuple, *, budget: Budget | None = None,
 
 def lasso_word(model: TeamModel, i: int, run: JointRun) -> TimedWord:
     """Agent ``i``'s timed word along the lasso ``run`` (labels of its cells at ``k dt``)."""
-    letters = [(model.label(i, c), k * model.dt) for k, c in enumerate(run.agent(i))]
-    period = (len(letters) - run.loop_start) * model.dt
-    return TimedWord.lasso(prefix=letters[: run.loop_start], loop=letters[run.loop_start :], period=period)
+    return TimedWord.sampled([model.label(i, c) for c in run.agent(i)], model.dt, run.loop_start)
 
 
 def prefix_and_loop(model, automata, *, budget: Budget, formulas: Sequence[ast.Formula], strategy: str,

@@ -508,13 +508,8 @@ class Problem:
 
 
 def _sampled_word(problem: Problem, i: int, cells: Sequence[int], loop_start: int | None) -> TimedWord:
-    decomposition = problem.decomposition
     services = problem.agents[i].services
-    letters = [(decomposition.labels_for(c, services), k * problem.dt) for k, c in enumerate(cells)]
-    if loop_start is None:
-        return TimedWord.finite(letters)
-    period = (len(cells) - loop_start) * problem.dt
-    return TimedWord.lasso(prefix=letters[:loop_start], loop=letters[loop_start:], period=period)
+    return TimedWord.sampled([problem.decomposition.labels_for(c, services) for c in cells], problem.dt, loop_start)
 
 
 def synthesize(
@@ -691,12 +686,9 @@ def verify_run(problem: Problem, run: JointRun, *, method: str = "given", stats:
     stats.setdefault("stage_seconds", {})
     t1 = time.perf_counter()
     failures = [str(v) for v in consistency_violations(model, run)]
-    cells_seq = run.cells
-    if run.loop_start is not None:
-        # Two loop periods: the first loop step starts from the prefix's landing point, later ones from the
-        # closing transition's; from the second period on the closed loop repeats exactly (a transition's landing
-        # point does not depend on where in the cell it starts), so every input ever applied is simulated.
-        cells_seq = run.cells + run.cells[run.loop_start :] + (run.cells[run.loop_start],)
+    # a lasso's two loop periods: from the second one on the closed loop repeats exactly (a transition's landing
+    # point does not depend on where in the cell it starts), so every input ever applied is simulated
+    cells_seq = run.closed_loop_cells()
     x0 = np.array([a.start for a in problem.agents], dtype=float)
     sim, extra = _realise(problem, run, cells_seq, x0, realisation, simulate_method, stats, progress)
     failures += sim.failures(problem.names) + extra

@@ -137,7 +137,7 @@ def replan_until_verified(plan, model: TeamModel, *, search: Callable[[TeamModel
     forbidden: frozenset = frozenset()
     current = plan
     for _ in range(MAX_REPLANS):
-        cells = plan_cells(current)
+        cells = current.run.closed_loop_cells()
         new = failed_transitions(model, cells, current.simulation) - forbidden
         left = limit - (time.perf_counter() - t0)
         if not new or left <= 0:
@@ -160,12 +160,3 @@ def replan_until_verified(plan, model: TeamModel, *, search: Callable[[TeamModel
             return current
     plan.stats["replans"] = attempts
     return plan
-
-
-def plan_cells(plan) -> tuple:
-    """The joint cells ``plan``'s closed loop simulated: the run, and for a lasso its loop once more and the loop
-    entry (as :func:`mitlplan.team.plan.verify_run` simulates two periods)."""
-    run = plan.run
-    if run.loop_start is None:
-        return run.cells
-    return run.cells + run.cells[run.loop_start :] + (run.cells[run.loop_start],)

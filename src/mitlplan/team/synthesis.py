@@ -193,6 +193,24 @@ class JointRun:
         """
         return len(self.cells) - 1
 
+    def closed_loop_cells(self) -> tuple[tuple[Cell, ...], ...]:
+        """The joint cells step 5 simulates: the run, and for a lasso its loop once more and the loop entry (the
+        first loop step starts from the prefix's landing point, later ones from the closing transition's).
+
+        Returns
+        -------
+        tuple of tuple
+            The joint cells per simulated step.
+
+        Examples
+        --------
+        >>> JointRun(((0, 3), (1, 3), (2, 2)), loop_start=1).closed_loop_cells()
+        ((0, 3), (1, 3), (2, 2), (1, 3), (2, 2), (1, 3))
+        """
+        if self.loop_start is None:
+            return self.cells
+        return self.cells + self.cells[self.loop_start :] + (self.cells[self.loop_start],)
+
 
 @dataclass(frozen=True)
 class Violation:
