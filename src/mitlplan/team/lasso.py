@@ -20,9 +20,11 @@ truth on an infinite word is decided by the positions up to their time horizon. 
    targets and ``G[0, L dt] q`` for each of its invariants (conjuncts ``G q``, ``q`` bounded), and is back in its
    own cell at ``L dt``; the run then loops from its end to its start. ``L`` is four times the steps one agent's
    targets need in all (from the agents' reachable cells), then half that.
-4. **Check.** The lasso is returned only when it is consistent (Def. consistent_runs, the closing step included) and
-   every agent's lasso word satisfies its formula (:func:`~mitlplan.logic.semantics.holds`), which a formula with
-   an unbounded part (``G !obs``, ``G F a``) may not; then the caller searches the product itself.
+4. **Check.** Both lassos are consistent by construction (Def. consistent_runs, the closing step included: the drift
+   stays within ``Post_i``, and a planned loop is a finite joint run that ends where it starts). The lasso is
+   returned only when every agent's lasso word satisfies its formula (:func:`~mitlplan.logic.semantics.holds`),
+   which a formula with an unbounded part (``G !obs``, ``G F a``) may not; then the caller searches the product
+   itself. Step 5 checks consistency again.
 
 When every formula is bounded and no finite prefix exists, no lasso exists either (the prefix of a lasso would be
 one): that is a proof of infeasibility when the finite search proved it.
@@ -42,7 +44,7 @@ from ..logic.semantics import holds
 from ..logic.simplify import evaluate_propositional, is_propositional
 from ..logic.words import TimedWord
 from ..wts.search import Budget
-from .synthesis import JointRun, SynthesisOutcome, TeamModel, consistency_violations, reachable_cells
+from .synthesis import JointRun, SynthesisOutcome, TeamModel, reachable_cells
 
 _MAX_TAIL = 10_000  # most drift steps after the prefix before giving up on a repeat
 _MAX_LOOP = 200  # most steps of a planned loop
@@ -241,9 +243,10 @@ def prefix_and_loop(model, automata, *, budget: Budget, formulas: Sequence[ast.F
     tries = [formulas] + ([rests] if planned and rests != list(formulas) else [])
     reasons = []
     for k, prefix_formulas in enumerate(tries):
+        last = k == len(tries) - 1
         length, share = steps, 0.5
-        if k == 0 and planned and len(tries) > 1:  # long enough to reach the recurrent targets from the start; a
-            # smaller share (the finite reading of G F p & G F q asks for p and q at the last sample: often in vain)
+        if not last:  # the whole formulas, long enough to reach the recurrent targets from the start; a smaller
+            # share (the finite reading of G F p & G F q asks for p and q at the last sample: often in vain)
             length = max(steps, _steps_to_targets(model, model.initial, [t for _r, t, _q in split], budget) or 0)
             share = 0.125
         finite, why = _finite_run(model, prefix_formulas, length, budget, share=share, **options)
@@ -255,9 +258,7 @@ def prefix_and_loop(model, automata, *, budget: Budget, formulas: Sequence[ast.F
                 stats.update(prefix_method=finite.method, why="no finite prefix (proven)")
                 return SynthesisOutcome(None, "finite prefix", proven_infeasible=True, stats=stats)
             reasons.append("no finite prefix" + (" (proven)" if finite.proven_infeasible else ""))
-            if not (planned and k == len(tries) - 1):
-                continue
-            break
+            continue
         stats["prefix_method"] = finite.method
         prefix = list(finite.run.cells)
         tail = drift_loop(model, prefix[-1], budget=budget)
@@ -273,7 +274,7 @@ def prefix_and_loop(model, automata, *, budget: Budget, formulas: Sequence[ast.F
             reasons.append(f"the drift loop breaks the formulas of {', '.join(failing)}")
         else:
             reasons.append("the drift found no loop")
-        if planned and k == len(tries) - 1:
+        if planned and last:
             found = _loop_after(model, formulas, split, prefix, budget, reasons, options)
             if found is not None:
                 run, length, loop = found
@@ -300,9 +301,8 @@ def _loop_after(model, formulas, split, prefix, budget, reasons, options):
 
 
 def _failing(model: TeamModel, formulas, run: JointRun) -> list:
-    """The agents whose lasso word breaks their formula (all of them when the lasso is not consistent)."""
-    if consistency_violations(model, run):  # (the drift and the planned loops are consistent: a guard)
-        return list(model.names)
+    """The agents whose lasso word breaks their formula. (The lassos are consistent by construction: the drift
+    moves within ``Post_i``, a planned loop is a finite joint run ending where it starts, and step 5 checks again.)"""
     return [model.names[i] for i, phi in enumerate(formulas) if not holds(phi, lasso_word(model, i, run))]
 
 
@@ -310,24 +310,16 @@ def _finite_run(model, formulas, horizon, budget, *, share: float = 0.5,
                 **options) -> tuple[SynthesisOutcome | None, str]:  # fmt: skip
     """The finite-horizon synthesis within ``share`` of ``budget``'s states and time left (counted in ``budget``);
     None with the reason when that share ran out (``budget``'s own limits raise)."""
-    from .synthesis import synthesize_team  # (it calls this module)
+    from .synthesis import _synthesize  # (it calls this module)
 
-    left = budget.seconds_left()
-    states = None if budget.max_states is None else max(1, int((budget.max_states - budget.states) * share))
-    sub = budget.share(states, None if left is None else max(0.0, left * share))
+    sub = budget.part(share)
     try:
-        seconds = sub.seconds_left()  # (a moment after the share was made: it can be a little below 0)
-        found = synthesize_team(model, formulas, horizon=horizon, max_states=sub.max_states,
-                                timeout=None if seconds is None else max(0.0, seconds), progress=budget.progress,
-                                **options)  # fmt: skip
+        return _synthesize(model, formulas, horizon=horizon, budget=sub, **options), ""
     except SearchBudgetExceeded as exc:
-        sub.states, sub.edges = exc.stats.get("product_states", 0), exc.stats.get("product_edges", 0)
-        budget.take_back(sub)
         budget.check_time()  # the caller's time is up: say so; otherwise only the share ran out
         return None, str(exc)
-    sub.states, sub.edges = found.stats.get("product_states", 0), found.stats.get("product_edges", 0)
-    budget.take_back(sub)
-    return found, ""
+    finally:
+        budget.take_back(sub)
 
 
 def _home_marker(formulas) -> str:

@@ -29,8 +29,9 @@ Strategies (every one ends with the exact consistency check; ``auto`` is the def
   :func:`mitlplan.team.plan.synthesize`) ``milp`` where it applies, then ``centralized``.
 
 Infinite horizons: every strategy but ``centralized`` first plans a finite prefix over the formulas' bounded parts
-with itself and lets the coupled drift close a loop, checked exactly (:mod:`mitlplan.team.lasso`); then
-``centralized`` (the joint lasso search) when that finds nothing.
+with itself, then closes the loop with the coupled drift or, for recurrent tasks, with a loop planned back to the
+prefix's end, checked exactly (:mod:`mitlplan.team.lasso`); then ``centralized`` (the joint lasso search) when that
+finds nothing.
 
 Each agent's individual WTS uses an over-approximation of ``Post_i`` where a neighbour's cell is unknown: the model's
 ``post`` accepts, for each neighbour, either a cell or a set of possible cells.
@@ -682,9 +683,20 @@ def synthesize_team(
         raise ValueError("strategy 'milp' needs the problem's geometry: call "
                          "mitlplan.team.plan.synthesize(problem, strategy='milp')")  # fmt: skip
     check_budget(max_states, timeout)
+    budget = Budget(max_states, timeout, progress)
+    return _synthesize(model, formulas, horizon=horizon, strategy=strategy, budget=budget,
+                       runs_per_agent=runs_per_agent, max_combinations=max_combinations,
+                       integer_program=integer_program)  # fmt: skip
+
+
+def _synthesize(model: TeamModel, formulas: Sequence[ast.Formula], *, horizon: int | None, strategy: str,
+                budget: Budget, runs_per_agent: int = 20, max_combinations: int = 2000,
+                integer_program: Callable[[float | None], SynthesisOutcome] | None = None,
+                ) -> SynthesisOutcome:  # fmt: skip
+    """:func:`synthesize_team` within ``budget``: a whole search's, or a share of one (the lasso stage's prefix and
+    loops, :mod:`mitlplan.team.lasso`)."""
     scale = tick_scale(formulas, [model.dt])
     automata = [FormulaAutomaton(phi, scale=scale) for phi in formulas]
-    budget = Budget(max_states, timeout, progress)
     stages: dict[str, float] = {}
     attempts: list[dict] = []
 
@@ -719,10 +731,8 @@ def synthesize_team(
                                 max_states=_AUTO_PROBE_STATES, max_seconds=_AUTO_PROBE_SECONDS)  # fmt: skip
         if horizon is not None and (strategy == "repair" or (strategy == "auto" and outcome.run is None
                                                             and not outcome.proven_infeasible)):  # fmt: skip
-            seconds = None  # under auto, at most _AUTO_REPAIR_SECONDS and half of the time left (for the others)
-            if strategy == "auto":
-                left = budget.seconds_left()
-                seconds = _AUTO_REPAIR_SECONDS if left is None else min(_AUTO_REPAIR_SECONDS, left / 2)
+            # under auto, at most _AUTO_REPAIR_SECONDS and half of the time left (for the others)
+            seconds = budget.seconds_part(0.5, at_most=_AUTO_REPAIR_SECONDS) if strategy == "auto" else None
             outcome = run_stage("repair", repair, horizon=horizon, seconds=seconds)
         if horizon is not None and (strategy == "prioritized" or (strategy == "auto" and outcome.run is None
                                                                  and not outcome.proven_infeasible)):  # fmt: skip
@@ -736,8 +746,7 @@ def synthesize_team(
             # half of the time left at most (the product search still gets the rest), and _AUTO_MILP_SECONDS: on small
             # problems with many transitions on the boundary of Post's balls the program is solved many times, where
             # the product search answers in a fraction of a second
-            left = budget.seconds_left()
-            left = _AUTO_MILP_SECONDS if left is None else min(_AUTO_MILP_SECONDS, left / 2)
+            left = budget.seconds_part(0.5, at_most=_AUTO_MILP_SECONDS)
             try:
                 found = integer_program(left)
                 attempt = {"strategy": "milp", "found": found.run is not None,
@@ -750,7 +759,7 @@ def synthesize_team(
                      stages["milp"])  # fmt: skip
             if found is not None and found.run is not None:
                 outcome = found
-        if horizon is None and strategy != "centralized":  # lassos: a finite prefix, then the drift (team.lasso)
+        if horizon is None and strategy != "centralized":  # lassos: a finite prefix, then a loop (team.lasso)
             outcome = run_stage("prefix and loop", prefix_and_loop, formulas=formulas, strategy=strategy,
                                 runs_per_agent=runs_per_agent, max_combinations=max_combinations)  # fmt: skip
         if outcome is None or (outcome.run is None and not outcome.proven_infeasible):

@@ -181,6 +181,59 @@ class Budget:
         sub.start = self.start
         return sub
 
+    def seconds_part(self, fraction: float, *, at_most: float | None = None) -> float | None:
+        """``fraction`` of the seconds left, and at most ``at_most`` (None: no limit either way).
+
+        Parameters
+        ----------
+        fraction : float
+            The part of the time left.
+        at_most : float, optional
+            A cap.
+
+        Returns
+        -------
+        float or None
+            The seconds (never below 0).
+
+        Examples
+        --------
+        >>> Budget(None, None).seconds_part(0.5, at_most=30), Budget(None, None).seconds_part(0.5) is None
+        (30, True)
+        >>> 9 < Budget(None, 20).seconds_part(0.5, at_most=30) <= 10
+        True
+        """
+        left = self.seconds_left()
+        if left is None:
+            return at_most
+        part = max(0.0, left * fraction)
+        return part if at_most is None else min(at_most, part)
+
+    def part(self, fraction: float) -> Budget:
+        """A :meth:`share` of ``fraction`` of the states and seconds left, reporting to this budget's ``progress``.
+
+        Parameters
+        ----------
+        fraction : float
+            The part, in ``(0, 1]``.
+
+        Returns
+        -------
+        Budget
+            The share (hand it back with :meth:`take_back`).
+
+        Examples
+        --------
+        >>> budget = Budget(100, None)
+        >>> budget.count_states(20)
+        >>> budget.part(0.5).max_states, budget.part(0.5).timeout is None
+        (40, True)
+        """
+        left = None if self.max_states is None else max(0, self.max_states - self.states)
+        sub = self.share(None if left is None else max(1, int(left * fraction)), self.seconds_part(fraction))
+        sub.progress = self.progress
+        return sub
+
     def take_back(self, sub: Budget) -> None:
         """Count a :meth:`share`'s states and edges here, raising as this search would once ``max_states`` is spent.
 
