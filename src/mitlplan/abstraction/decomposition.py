@@ -498,14 +498,18 @@ class Decomposition(BallQueries):
         return frozenset(int(c) for c in np.flatnonzero(np.isin(self.cell_label, idx)))
 
     # ----------------------------------------------------------------- point location
+    def _axis_box(self, a: int, x: float) -> tuple[float, int]:
+        """``x``'s position along axis ``a`` in grid boxes, and the box the half-open rule gives it."""
+        t = (x - self.lo[a]) / self.h[a]
+        return t, min(max(int(math.floor(t)), 0), self.shape[a] - 1)
+
     def _box_of(self, p: np.ndarray) -> int | None:
         idx = []
         for a in range(self.dim):
             x = float(p[a])
             if not (self.lo[a] <= x <= self.hi[a]):
                 return None
-            k = int(math.floor((x - self.lo[a]) / self.h[a]))
-            idx.append(min(max(k, 0), self.shape[a] - 1))
+            idx.append(self._axis_box(a, x)[1])
         return int(np.ravel_multi_index(idx, self.shape))
 
     def _piece_contains(self, cell_id: int, p: np.ndarray, tol: float = 0.0) -> bool:
@@ -576,8 +580,7 @@ class Decomposition(BallQueries):
         """The grid boxes whose closure contains ``p`` (within ``1e-9`` of a box side), in C order."""
         per_axis = []
         for a in range(self.dim):
-            t = (float(p[a]) - self.lo[a]) / self.h[a]
-            k = min(max(int(math.floor(t)), 0), self.shape[a] - 1)
+            t, k = self._axis_box(a, float(p[a]))
             near = {k}
             if t - k <= 1e-9 and k > 0:
                 near.add(k - 1)
