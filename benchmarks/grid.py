@@ -10,6 +10,7 @@ sides alike, and the fastest is shown.
 
     python benchmarks/grid.py            # N = 10 20 40 100 200
     python benchmarks/grid.py 10 20 40   # chosen sizes
+    python benchmarks/grid.py --automaton-share 10 20   # the automaton's steps' part of the engine's time
 """
 
 from __future__ import annotations
@@ -96,5 +97,42 @@ def main(sizes: list[int]) -> None:
                   flush=True)  # fmt: skip
 
 
+def automaton_share(sizes: list[int]) -> None:
+    """How much of the engine's time on the ``LTL`` task the automaton's steps take (which the baseline computes
+    too): ``_Product._automaton_steps`` timed by a wrapper, fastest of five runs."""
+    from mitlplan.wts import search
+
+    plain_steps = search._Product._automaton_steps
+    spent = [0.0, 0]
+
+    def timed(self, *args):
+        t0 = time.perf_counter()
+        out = plain_steps(self, *args)
+        spent[0] += time.perf_counter() - t0
+        spent[1] += 1
+        return out
+
+    phi = parse_mitl(TASKS["LTL"])
+    for n in sizes:
+        T = grid(n)
+        engine, _ = best_of(partial(search_accepting_run, T, phi, max_states=None), repeats=5)
+        search._Product._automaton_steps = timed
+        try:
+            rows = []
+            for _ in range(5):
+                spent[:] = [0.0, 0]
+                t0 = time.perf_counter()
+                search_accepting_run(T, phi, max_states=None)
+                rows.append((time.perf_counter() - t0, spent[0], spent[1]))
+        finally:
+            search._Product._automaton_steps = plain_steps
+        total, steps, calls = min(rows)
+        print(f"LTL N={n}: engine {engine * 1e3:.2f} ms; timed run {total * 1e3:.2f} ms, of which the automaton's "
+              f"steps {steps * 1e3:.2f} ms ({calls} calls)")
+
+
 if __name__ == "__main__":
-    main([int(a) for a in sys.argv[1:]] or [10, 20, 40, 100, 200])
+    if sys.argv[1:2] == ["--automaton-share"]:
+        automaton_share([int(a) for a in sys.argv[2:]] or [10, 20])
+    else:
+        main([int(a) for a in sys.argv[1:]] or [10, 20, 40, 100, 200])
