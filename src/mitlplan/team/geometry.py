@@ -65,6 +65,10 @@ class PostGeometry:
         """The cell of ``Post_i``'s ball centre (where the agent goes with no input), or None outside."""
         return self.decomposition.find_cell(self.centre_of_post(cell, specs)[0])
 
+    def drift_step(self, cells: tuple, neighbors: tuple) -> list:
+        """Every agent's :meth:`drift` from the joint ``cells`` (``neighbors[i]``: agent ``i``'s neighbours)."""
+        return [self.drift(c, tuple(cells[j] for j in neighbors[i])) for i, c in enumerate(cells)]
+
     def miss(self, cell, specs: tuple, target) -> float:
         """How far ``target``'s box lies outside ``Post_i``'s ball, in grid box sides (0 when it meets it)."""
         centre, radius = self.centre_of_post(cell, specs)

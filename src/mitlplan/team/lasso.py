@@ -171,16 +171,13 @@ def drift_loop(model: TeamModel, start: tuple, *, budget: Budget | None = None,
         if budget is not None:
             budget.check_time()
         now = cells[-1]
+        drifts = model.geometry.drift_step(now, model.neighbors) if model.geometry is not None else [None] * len(now)
         nxt = []
-        for i in range(model.n_agents):
-            specs = tuple(now[j] for j in model.neighbors[i])
-            post = model.post(i, now[i], specs)
+        for i, drift in enumerate(drifts):
+            post = model.post(i, now[i], tuple(now[j] for j in model.neighbors[i]))
             if not post:
                 return None
-            drift = model.geometry.drift(now[i], specs) if model.geometry is not None else None
-            if drift is None or drift not in post:
-                drift = now[i] if now[i] in post else min(post, key=repr)
-            nxt.append(drift)
+            nxt.append(drift if drift in post else now[i] if now[i] in post else min(post, key=repr))
         nxt = tuple(nxt)
         if nxt in seen:
             return cells, seen[nxt]

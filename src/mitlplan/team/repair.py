@@ -81,15 +81,11 @@ class _Penalties:
 
 def _drift_runs(model: TeamModel, horizon: int) -> dict[int, tuple]:
     """Every agent moving to the cell of its ``Post_i``'s ball centre at every step (staying where that is outside)."""
-    geometry = model.geometry
     cells = [tuple(model.initial)]
     for _ in range(horizon):
         now = cells[-1]
-        nxt = []
-        for i in range(model.n_agents):
-            found = geometry.drift(now[i], tuple(now[j] for j in model.neighbors[i]))
-            nxt.append(now[i] if found is None else found)
-        cells.append(tuple(nxt))
+        drifts = model.geometry.drift_step(now, model.neighbors)
+        cells.append(tuple(c if d is None else d for c, d in zip(now, drifts, strict=True)))
     return {i: tuple(step[i] for step in cells) for i in range(model.n_agents)}
 
 
