@@ -5,13 +5,13 @@ See ``docs/scenarios.md`` for every key. Unknown keys are rejected (pydantic ``e
 
 from __future__ import annotations
 
-import re
 from fractions import Fraction
 from pathlib import Path
 from typing import Annotated, Any, Literal
 
 import yaml
 from pydantic import BaseModel, BeforeValidator, ConfigDict, Field, ValidationError, field_validator, model_validator
+from pydantic_core import InitErrorDetails, PydanticCustomError
 
 from ..errors import MitlplanError, ScenarioError
 from ..exact import to_fraction
@@ -226,18 +226,25 @@ class ScenarioSpec(_Strict):
     @model_validator(mode="after")
     def _names(self):
         names = [a.name for a in self.agents]
-        # (checked on the whole file: the message starts with the path, which _format_errors shows as such)
         if len(names) < 2:
-            raise ValueError(f"agents: a team needs at least two agents, got {len(names)} (a single agent has no "
-                             "coupling: plan it with mitlplan plan on a WTS)")  # fmt: skip
+            _invalid(("agents",), self.agents, f"a team needs at least two agents, got {len(names)} (a single agent "
+                     "has no coupling: plan it with mitlplan plan on a WTS)")  # fmt: skip
         twice = sorted({n for n in names if names.count(n) > 1})
         if twice:
-            raise ValueError(f"agents: agent names must be unique, got {', '.join(map(repr, twice))} more than once")
+            _invalid(("agents",), names, f"agent names must be unique, got {', '.join(map(repr, twice))} more than "
+                     "once")  # fmt: skip
         for k, (a, b) in enumerate(self.edges):
             for end in (a, b):
                 if end not in names:
-                    raise ValueError(f"edges.{k}: names {end!r}, which is not an agent ({', '.join(names)})")
+                    _invalid(("edges", k), [a, b], f"names {end!r}, which is not an agent ({', '.join(names)})")
         return self
+
+
+def _invalid(loc: tuple, value: object, message: str):
+    """Raise a validation error at ``loc`` (a check of the whole scenario that belongs to one of its keys)."""
+    detail = InitErrorDetails(type=PydanticCustomError("scenario", "{message}", {"message": message}), loc=loc,
+                              input=value)  # fmt: skip
+    raise ValidationError.from_exception_data("ScenarioSpec", [detail])
 
 
 def _polygon(points: list):
@@ -262,8 +269,6 @@ def _format_errors(exc: ValidationError, source: str, data: dict | None = None) 
         loc = err["loc"]
         path = ".".join(str(p) for p in loc) or "(top level)"
         msg = err["msg"].removeprefix("Value error, ")
-        if not loc and re.match(r"[A-Za-z_][\w.]*: ", msg):  # a whole-file check that names its path
-            path, msg = msg.split(": ", 1)
         if err["type"] == "extra_forbidden":
             msg = "unknown key (not part of the scenario format; see docs/scenarios.md)"
         if len(loc) > 1 and loc[0] == "agents" and loc[1] in names:
