@@ -13,7 +13,7 @@ coupling and positions, but every goal three cells up (the team moves as one). E
 
 Decentralized runs found are verified afterwards (step 5, ``verify_run``, not timed): ``ok`` or ``ok*``. A second
 table (alone with ``--flow``) runs best response and repair on the same instances with ``abstraction.transitions:
-flow``.
+flow``; a third (alone with ``--auto-stars``) runs ``synthesize(strategy="auto")`` end to end on the spread-out stars.
 
 Strategies per instance: ``paper`` (steps 1-3), ``best_response``, ``repair`` (consistency repair by weighted local
 search, :mod:`mitlplan.team.repair`) and ``prioritized``, each the decentralized stage alone; ``centralized``
@@ -152,6 +152,26 @@ def fine_star(timeout: float) -> None:
         ratio = f", max |v|/v_max {r['max_ratio']:.3f}" if "max_ratio" in r else ""
         print(f"  {data['name']:<16} {problem.decomposition.n_cells:>5} cells  {r['status']:<4} {r['seconds']:6.2f} s, "
               f"{r['states']} product states{ratio}", flush=True)  # fmt: skip
+
+
+def auto_stars(timeout: float) -> None:
+    """``synthesize(strategy="auto")`` end to end on the spread-out stars as the family defines them (the paper's
+    transitions, ``N_i dt = 1.8`` for the hub of ten): the transitions its plan was found with, and step 5."""
+    print(f"\n== the spread-out stars with strategy 'auto' end to end (scenario transitions: paper), timeout "
+          f"{timeout:g} s")  # fmt: skip
+    print(f"{'instance':<14} {'cells':>5} {'status':<17} {'verified':<8} {'seconds':>7} {'transitions':<11} "
+          f"{'paper s':>7} {'max |v|/v_max':>13}  method")  # fmt: skip
+    for n, g in ((6, 20), (8, 20), (10, 20), (10, 50)):
+        data = family(n, "star", g)
+        problem = parse_scenario(data).problem()
+        t0 = time.perf_counter()
+        plan = synthesize(problem, strategy="auto", timeout=timeout)
+        seconds = time.perf_counter() - t0
+        paper = plan.stats.get("transitions_fallback", {}).get("first_plan_seconds")
+        ratio = max((a.max_input_ratio or 0 for a in plan.agents), default=0)
+        print(f"{data['name']:<14} {problem.decomposition.n_cells:>5} {plan.status:<17} {plan.verified!s:<8} "
+              f"{seconds:7.2f} {plan.problem.transitions:<11} {'-' if paper is None else f'{paper:7.2f}':>7} "
+              f"{ratio:13.3f}  {plan.method}", flush=True)  # fmt: skip
 
 
 def _post_change(model, dec, i: int, cell: int, specs: tuple, axis: int) -> str:
@@ -423,6 +443,7 @@ def main() -> None:
     ap.add_argument("--lam", type=float, default=None, help="with --flow: this lam instead of the family's 0.6")
     ap.add_argument("--throughput", action="store_true", help="only the centralized search, batched vs A*")
     ap.add_argument("--star-reach", action="store_true", help="only one step of Post_i for the star's leaf and hub")
+    ap.add_argument("--auto-stars", action="store_true", help="only the spread-out stars with strategy 'auto'")
     args = ap.parse_args()
     print(machine())
     if args.profile:
@@ -439,6 +460,9 @@ def main() -> None:
         return
     if args.star_reach:
         star_reach()
+        return
+    if args.auto_stars:
+        auto_stars(max(args.timeout, 60.0))
         return
     if args.quick:
         instances = [(n, "path", 20) for n in (2, 4)] + [(10, "path", 50)]
@@ -492,6 +516,7 @@ def main() -> None:
     for line in optimal:
         print(f"  ok (optimal inputs): {line}")
     flow_family(instances, args.timeout)
+    auto_stars(max(args.timeout, 60.0))
     fine_star(max(args.timeout, 60.0))
     star_reach()
     centralized_throughput(max(args.timeout, 20.0))

@@ -666,7 +666,7 @@ def test_hub_example_is_verified_by_the_law_with_flow_transitions_only():
     flow = synthesize(parse_scenario(data).problem())
     assert flow.verified and flow.stats["realisation"]["used"] == "transition law"
     data["abstraction"]["transitions"] = "paper"
-    paper = synthesize(parse_scenario(data).problem(), realisation="law")
+    paper = synthesize(parse_scenario(data).problem(), strategy="best_response", realisation="law")
     assert paper.status == "solved" and not paper.verified
     assert paper.stats["realisation"]["transition_law_max_ratio"] > 1.5
 

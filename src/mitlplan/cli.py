@@ -200,6 +200,8 @@ def _solve(scenario, args) -> int:
     with search_progress(f"building {scenario.name}", quiet=args.quiet) as progress:
         problem = scenario.problem(progress=progress)
     options = scenario.synthesis_options()
+    if transitions is not None:  # chosen on the command line: strategy auto keeps them
+        options["transitions_fallback"] = False
     for key in ("strategy", "max_states", "timeout", "realisation"):
         value = getattr(args, key, None)
         if key in ("max_states", "timeout"):

@@ -410,7 +410,9 @@ class Scenario:
         Returns
         -------
         dict
-            ``strategy``, ``max_states``, ``timeout``, ``runs_per_agent``, ``max_combinations``, ``realisation``.
+            ``strategy``, ``max_states``, ``timeout``, ``runs_per_agent``, ``max_combinations``, ``realisation``;
+            and ``transitions_fallback=False`` when the file chooses ``abstraction.transitions`` (then strategy
+            ``auto`` keeps them: docs/scenarios.md).
 
         Examples
         --------
@@ -423,7 +425,10 @@ class Scenario:
         >>> parse_scenario(data).synthesis_options()["strategy"]
         'auto'
         """
-        return self.spec.synthesis.model_dump()
+        options = self.spec.synthesis.model_dump()
+        if "transitions" in self.spec.abstraction.model_fields_set:
+            options["transitions_fallback"] = False
+        return options
 
 
 def parse_scenario(data: object, *, source: str = "<scenario>") -> Scenario:

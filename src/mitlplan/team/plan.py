@@ -36,7 +36,7 @@ from ..wts.budget import check_budget
 from .explain import explain_infeasible
 from .geometry import post_geometry
 from .integer import integer_program_synthesis, unsupported
-from .replan import replan_until_verified
+from .replan import replan_until_verified, replan_with_flow
 from .result import AgentReport, TeamPlan, _number, met_time  # noqa: F401 - re-exported
 from .synthesis import (
     STRATEGIES,
@@ -523,6 +523,7 @@ def synthesize(
     simulate_method: str = "exact",
     realisation: str = "auto",
     progress=None,
+    transitions_fallback: bool = True,
 ) -> TeamPlan:
     """Solve ``problem`` (steps 1-5) and verify the plan; infeasibility and exhausted budgets are statuses.
 
@@ -532,7 +533,10 @@ def synthesize(
         The problem.
     strategy : str, optional
         ``"auto"`` (default: best response, then centralized for at most 200,000 states and 1 s, then repair, then
-        prioritized, then ``milp`` where it applies, then centralized), ``"paper"``, ``"best_response"``,
+        prioritized, then ``milp`` where it applies, then centralized; a plan that fails step 5 with the paper's
+        transitions where some ``N_i dt > 1`` is planned again with ``transitions="flow"`` unless
+        ``transitions_fallback`` is false: docs/automata.md),
+        ``"paper"``, ``"best_response"``,
         ``"repair"`` (consistency repair by weighted local search: :mod:`mitlplan.team.repair`), ``"prioritized"``,
         ``"centralized"`` or ``"milp"`` (finite horizons on a 2-D grid of whole cells, tasks ``F_I a``, ``G_I a``,
         ``G_I !a``: an integer program, :mod:`mitlplan.team.integer`).
@@ -551,6 +555,10 @@ def synthesize(
         ``"optimal"``.
     progress : callable, optional
         Called with search statistics during the search, then with the step number during the simulation.
+    transitions_fallback : bool, optional
+        With ``strategy="auto"`` (default true): when the plan with the paper's transitions fails step 5 and some
+        agent has ``N_i dt > 1``, solve the problem again with ``transitions="flow"`` and return that plan if it is
+        verified (``stats["transitions_fallback"]``); false keeps the problem's transitions.
 
     Returns
     -------
@@ -644,6 +652,17 @@ def synthesize(
 
     first = time.perf_counter() - t0
     left = None if timeout is None else max(0.0, timeout - first)
+    if strategy == "auto" and transitions_fallback and problem.mode == "practical":  # overshoot: try the flow's
+
+        def solve(flow_problem, seconds):
+            return synthesize(flow_problem, strategy="auto", max_states=max_states, timeout=seconds,
+                              runs_per_agent=runs_per_agent, max_combinations=max_combinations,
+                              simulate_method=simulate_method, realisation=realisation, progress=progress)  # fmt: skip
+
+        flow = replan_with_flow(plan, problem, solve=solve, timeout=left, first_seconds=first)
+        if flow is not None:
+            return flow
+        left = None if timeout is None else max(0.0, timeout - (time.perf_counter() - t0))
     return replan_until_verified(plan, model, search=search, verify=verify, timeout=left, first_seconds=first)
 
 

@@ -9,6 +9,11 @@ that failed so far, verifies the new run, and repeats, a bounded number of times
 the full model (the restricted ``Post_i`` is a subset), verified like any other; when no re-plan is verified, the
 first plan stands (with the attempts recorded), and an infeasible or exhausted re-plan proves nothing about the
 problem (it lacks transitions).
+
+When the problem uses the paper's transitions in practical mode and some agent's ball centre overshoots
+(``N_i dt > 1``, docs/paper-notes.md 6b), the abstraction itself offers moves the dynamics cannot make; strategy
+``auto`` then first plans the same problem again with ``transitions="flow"`` (:func:`replan_with_flow`), whose
+verified plan is returned for that problem.
 """
 
 from __future__ import annotations
@@ -16,15 +21,17 @@ from __future__ import annotations
 import time
 from collections.abc import Callable
 from dataclasses import replace
-from fractions import Fraction  # noqa: F401 - used by the examples
+from fractions import Fraction
 
 import numpy as np
 
 from ..errors import SearchBudgetExceeded
+from ..exact import format_fraction
 from .synthesis import SynthesisOutcome, TeamModel
 
 MAX_REPLANS = 5  # most searches after the first plan failed step 5
 _REPLAN_SECONDS = 10.0  # re-plans stop after max(this, 3 x the first search's seconds), or at the timeout
+_FLOW_SECONDS = 30.0  # the plan with the flow's transitions: at most max(this, 3 x the first plan's seconds)
 
 
 def failed_transitions(model: TeamModel, cells: tuple, simulation) -> frozenset[tuple]:
@@ -160,3 +167,77 @@ def replan_until_verified(plan, model: TeamModel, *, search: Callable[[TeamModel
             return current
     plan.stats["replans"] = attempts
     return plan
+
+
+def overshooting_agents(problem) -> dict[str, Fraction]:
+    """``{agent name: N_i dt}`` for every agent whose ``Post_i`` ball centre ``x + dt f_i(x_G)`` passes its
+    neighbours' mean (``N_i dt > 1``, docs/paper-notes.md 6b); empty unless ``problem.transitions == "paper"``.
+
+    Parameters
+    ----------
+    problem : Problem
+        The problem.
+
+    Returns
+    -------
+    dict
+        Agent names and their ``N_i dt`` (exact), in agent order.
+
+    Examples
+    --------
+    >>> from mitlplan.abstraction import decompose
+    >>> from mitlplan.dynamics import CoupledSystem
+    >>> from mitlplan.team.plan import Problem
+    >>> star = CoupledSystem(4, [(0, 1), (0, 2), (0, 3)], v_max=10)
+    >>> problem = Problem.build(star, decompose([(0, 4), (0, 1)], [], cell_size=1), starts=[(0.5, 0.5)] * 4,
+    ...                         services=[set()] * 4, formulas=["true"] * 4, lam=0.5, dt="0.4")
+    >>> {name: str(v) for name, v in overshooting_agents(problem).items()}
+    {'0': '6/5'}
+    """
+    if problem.transitions != "paper":
+        return {}
+    steps = {a.name: degree * problem.dt for a, degree in zip(problem.agents, problem.system.degrees, strict=True)}
+    return {name: v for name, v in steps.items() if v > 1}
+
+
+def replan_with_flow(plan, problem, *, solve: Callable, timeout: float | None, first_seconds: float):
+    """The plan of ``problem`` with ``transitions="flow"`` when it is verified, else ``None``.
+
+    Called when ``plan`` (the paper's transitions) failed step 5 and :func:`overshooting_agents` is not empty. The
+    flow plan's ``stats["transitions_fallback"]`` records why (the agents, their ``N_i dt``, the first plan's
+    failures, its seconds); otherwise ``plan.stats["flow_attempt"]`` records the attempt.
+
+    Parameters
+    ----------
+    plan : TeamPlan
+        The plan with the paper's transitions that failed step 5.
+    problem : Problem
+        Its problem.
+    solve : callable
+        ``solve(flow_problem, seconds)``: a :class:`~mitlplan.team.plan.TeamPlan` (synthesis and step 5).
+    timeout : float or None
+        Seconds left of the caller's budget; the attempt takes at most ``max(30, 3 x first_seconds)`` of them.
+    first_seconds : float
+        How long the first plan took.
+
+    Returns
+    -------
+    TeamPlan or None
+        The verified flow plan.
+    """
+    limit = max(_FLOW_SECONDS, 3 * first_seconds)
+    limit = limit if timeout is None else min(limit, timeout)
+    over = overshooting_agents(problem)
+    if limit <= 0 or not over:
+        return None
+    t0 = time.perf_counter()
+    flow = solve(replace(problem, transitions="flow"), limit)
+    seconds = round(time.perf_counter() - t0, 6)
+    if flow.status == "solved" and flow.verified:
+        flow.stats["transitions_fallback"] = {
+            "from": "paper", "to": "flow", "overshooting": {name: format_fraction(v) for name, v in over.items()},
+            "first_plan_failures": list(plan.verification), "first_plan_seconds": round(first_seconds, 6)}  # fmt: skip
+        flow.stats.setdefault("stage_seconds", {})["paper transitions"] = round(first_seconds, 6)
+        return flow
+    plan.stats["flow_attempt"] = {"status": flow.status, "verified": flow.verified, "seconds": seconds}
+    return None

@@ -323,10 +323,32 @@ class TeamPlan:
             outcome = "verified" if self.verified else "none verified"
             lines.append(f"re-planned {len(replans)} time(s) without the transitions that failed step 5 ({outcome})"
                          + (f"; the first plan: {first}" if first else ""))  # fmt: skip
+        lines += _transitions_notes(self)
         if st:
             lines.append(f"product states {st.get('product_states')}, {st.get('seconds')} s search, "
                          f"dt {format_fraction(p.dt)}, lam {p.lam}, {p.decomposition.n_cells} cells")  # fmt: skip
         return "\n".join(lines)
+
+
+def _transitions_notes(plan: TeamPlan) -> list[str]:
+    """Summary lines on the paper's overshooting transitions: the flow plan that replaced a failed one, or a hint."""
+    from .replan import overshooting_agents
+
+    st = plan.stats or {}
+    fallback = st.get("transitions_fallback")
+    if fallback:
+        over = ", ".join(f"{name} {value}" for name, value in fallback["overshooting"].items())
+        return [f"transitions: flow, after the plan with the paper's transitions failed step 5 (their ball centres "
+                f"overshoot where N_i dt > 1: {over}; docs/paper-notes.md 6b)"]  # fmt: skip
+    over = overshooting_agents(plan.problem)
+    if plan.status != "solved" or plan.verified or not over:
+        return []
+    tried = st.get("flow_attempt")
+    flow = "" if tried is None else f"; planned with transitions 'flow' too: {tried['status']}, not verified"
+    agents = ", ".join(f"{name} {format_fraction(value)}" for name, value in over.items())
+    limit = plan.problem.dt / max(over.values())  # dt / N_i of the largest degree: 1 / N_i
+    return [f"hint: the paper's transitions overshoot where N_i dt > 1 ({agents}; docs/paper-notes.md 6b): try "
+            f"abstraction.transitions: flow, or dt <= {format_fraction(limit)}{flow}"]
 
 
 def _number(x: float):
