@@ -35,6 +35,15 @@ TASKS = (AgentTask("a", (0.5, 0.5), frozenset(), "true"), AgentTask("b", (1.5, 0
         (lambda: Problem(SYSTEM, DEC, TASKS, lam=0.5, dt=-1, horizon=3), MitlplanError, "dt must be > 0, got -1"),
         (lambda: WTS.from_dict({"states": ["s"], "initial": ["s"], "transitions": [], "labels": 0}), MitlplanError,
          "labels must be a mapping"),
+        (lambda: DEC.cells_in_ball((np.nan, 0.5), 0.5), MitlplanError, r"centre must be a finite point with 2 coord"),
+        (lambda: DEC.cells_in_ball((0.5, 0.5, 0.5), 0.5), MitlplanError, "with 2 coordinates, got"),
+        (lambda: DEC.cells_in_ball((0.5, 0.5), np.inf), MitlplanError, "radius must be a finite number >= 0, got inf"),
+        (lambda: DEC.cells_in_ball((0.5, 0.5), -1), MitlplanError, "radius must be a finite number >= 0, got -1"),
+        (lambda: DEC.cells_in_ball("ab", 1), MitlplanError, "cells_in_ball needs a point and a radius"),
+        (lambda: SYSTEM.coupling([[np.nan, 0], [0, 0]]), MitlplanError, "expected finite positions, got"),
+        (lambda: SYSTEM.disagreement("abc"), MitlplanError, r"expected positions as numbers of shape \(2, 2\)"),
+        (lambda: check_parameters(SYSTEM, R=100, lam=0.5, x0=[[np.nan, 0], [0, 0]]), MitlplanError,
+         r"x0 must be finite positions, got \[\[nan"),
     ],
 )
 def test_wrong_types_get_one_clear_error(call, kind, message):

@@ -217,6 +217,17 @@ def test_cells_on_segment_in_order(dec):
     assert dec.cell_at((8.7, 3.1)) in cells
 
 
+@pytest.mark.parametrize("p, q", [((1.0, 0.5), (1.0, 0.6)), ((1.5, 0.5), (1.0, 0.5)), ((0.5, 0.5), (1.0, 0.5)),
+                                  ((1.0, 1.0), (1.5, 1.5)), ((0.25, 2.0), (3.75, 2.0)), ((3.0, 3.0), (3.0, 3.0))])
+def test_cells_on_segment_include_cells_touched_from_either_side(p, q):
+    """Segments along grid lines and from corners: every cell whose closure meets the segment (shapely's
+    ``intersects`` on the closed cells), whichever way the segment runs."""
+    grid = decompose([(0, 4), (0, 4)], cell_size=1)
+    line = shapely.LineString([p, q]) if p != q else shapely.Point(p)
+    expected = {c.id for c in grid.cells if c.geometry.intersects(line)}
+    assert set(grid.cells_on_segment(p, q)) == expected == set(grid.cells_on_segment(q, p))
+
+
 def test_n_dimensional_boxes():
     d = decompose(Box((0, 1), (0, 1), (0, 1)), [Region(Box((0.1, 0.55), (0, 1), (0, 0.3)), "a")], cell_size=0.25)
     vol = sum(np.prod([hi - lo for lo, hi in c.bounds]) for c in d.cells)

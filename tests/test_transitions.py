@@ -10,6 +10,7 @@ from shapely.geometry import Point
 
 from mitlplan.abstraction import (
     AgentAbstraction,
+    GeometryError,
     Region,
     TransitionError,
     agent_reachable,
@@ -129,6 +130,18 @@ def test_reachable_sets_grow_and_match_single_agent_version():
     assert res.cells[2][1] == brute
 
 
+@settings(max_examples=60, deadline=None)
+@given(st.integers(0, 899), st.integers(0, 899), st.sampled_from([0, 0.2, 0.5]), st.sampled_from(["0.1", "0.3"]))
+def test_one_step_of_the_reachable_sets_is_post_on_grid_lines_too(own, other, lam, dt):
+    """From one cell per agent, step 1 of the reachable sets is exactly ``Post_i``, also with ``lam = 0``, where
+    the ball is a point that can fall on a grid line: both compute its centre by the same formula."""
+    dec = decompose([(0, 3), (0, 3)], cell_size=0.1)
+    system = CoupledSystem(2, [(0, 1)], v_max=1)
+    reach = reachable_sets(system, dec, [own, other], lam=lam, dt=dt, horizon=1)
+    assert reach.cells[1][0] == post(dec, system, 0, own, {1: other}, lam=lam, dt=dt)
+    assert reach.cells[1][1] == post(dec, system, 1, other, {0: own}, lam=lam, dt=dt)
+
+
 def test_coarse_resolution_over_approximates():
     start = [DEC.cell_at((-6, 0)), DEC.cell_at((0, 6)), DEC.cell_at((6, 0))]
     exact = reachable_sets(SYS, DEC, start, lam=0.5, dt=0.2, horizon=3)
@@ -203,3 +216,22 @@ def test_flow_transitions_carry_no_certificate():
     with pytest.raises(TransitionError, match="needs transitions='paper'"):
         simulate(system, dec, [start, start], [[0.1, 0.1], [0.9, 0.9]], lam=0.3, dt="0.01", R=30,
                  transitions="flow")  # fmt: skip
+
+
+def test_a_service_set_given_as_one_string_is_refused_not_split_into_letters():
+    dec = decompose([(0, 4), (0, 1)], [Region([(3, 4), (0, 1)], "orange")], cell_size=1)
+    system = CoupledSystem(2, [(0, 1)], v_max=10)
+    with pytest.raises(GeometryError, match=r"agent 0: services must be a set of names such as \['orange'\]"):
+        AgentAbstraction(dec, system, 0, lam=0.5, dt="0.1", services="orange")
+    with pytest.raises(GeometryError, match="labels_for: services must be a set of names"):
+        dec.labels_for(3, "orange")
+    assert AgentAbstraction(dec, system, 0, lam=0.5, dt="0.1", services=["orange"]).label(3) == {"orange"}
+
+
+def test_a_neighbour_named_twice_with_different_cells_is_refused():
+    named = CoupledSystem(3, [(0, 1), (1, 2)], v_max=10, names=("a", "b", "c"))
+    dec = decompose([(0, 4), (0, 1)], cell_size=1)
+    with pytest.raises(TransitionError, match="names agent 'a' twice"):
+        post(dec, named, "b", 1, {"a": 0, 0: 2, "c": 3}, lam=0.5, dt="0.1")
+    assert post(dec, named, "b", 1, {"a": 0, 0: 0, "c": 3}, lam=0.5, dt="0.1") == post(
+        dec, named, "b", 1, {"a": 0, "c": 3}, lam=0.5, dt="0.1")  # fmt: skip

@@ -16,6 +16,12 @@ import shapely
 from shapely.geometry import Point, Polygon
 
 
+def _geometry_error(message: str) -> Exception:
+    from .decomposition import GeometryError  # the decomposition module imports this one
+
+    return GeometryError(message)
+
+
 class BallQueries:
     """The queries, mixed into :class:`~mitlplan.abstraction.decomposition.Decomposition` (which holds the data)."""
 
@@ -52,10 +58,19 @@ class BallQueries:
         >>> sorted(dec.cells_in_ball((0.5, 0.5), 1.0)), sorted(dec.cells_in_ball((0.5, 0.5), 0.5))
         ([0, 1, 2, 3], [0])
         """
-        r = float(radius)
+        try:
+            r = float(radius)
+            c = np.asarray(centre, dtype=float)
+        except (TypeError, ValueError):
+            raise _geometry_error(f"cells_in_ball needs a point and a radius, got centre {centre!r}, radius "
+                                  f"{radius!r}") from None  # fmt: skip
+        if not 0 <= r < math.inf:
+            raise _geometry_error(f"cells_in_ball: radius must be a finite number >= 0, got {radius!r}")
+        if c.shape != (self.dim,) or not np.isfinite(c).all():
+            raise _geometry_error(f"cells_in_ball: centre must be a finite point with {self.dim} coordinates, got "
+                                  f"{centre!r}")  # fmt: skip
         if self.dim == 2 and r > 0:
-            return self._cells_in_disk(float(centre[0]), float(centre[1]), r)
-        c = np.asarray(centre, dtype=float).reshape(self.dim)
+            return self._cells_in_disk(float(c[0]), float(c[1]), r)
         if r <= 0:
             found = self.find_cell(c)
             return frozenset() if found is None else frozenset((found,))
@@ -344,10 +359,11 @@ class BallQueries:
         a = np.asarray(p, dtype=float).reshape(self.dim)
         b = np.asarray(q, dtype=float).reshape(self.dim)
         d = b - a
-        ranges = self._box_range(np.minimum(a, b), np.maximum(a, b))
+        lo, h = np.array(self.lo), np.array(self.h)
+        # boxes whose closure touches the segment from below count too: widen the floor's range by a hair
+        ranges = self._box_range(np.minimum(a, b) - 1e-9 * h, np.maximum(a, b))
         if any(len(rg) == 0 for rg in ranges):
             return ()
-        lo, h = np.array(self.lo), np.array(self.h)
         grids = np.stack(np.meshgrid(*ranges, indexing="ij"), -1).reshape(-1, self.dim)
         entries: list[tuple[float, int]] = []
         eps = 1e-12 * max(self.h)

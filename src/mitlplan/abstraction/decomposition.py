@@ -65,6 +65,28 @@ class GeometryError(MitlplanError, ValueError):
         self.regions = tuple(regions)
 
 
+def service_set(services: Iterable[str], what: str) -> frozenset[str]:
+    """An agent's service set ``Sigma_i`` as a frozenset; a single string (which would split into its letters) or
+    a non-iterable is a :class:`GeometryError` naming ``what``.
+
+    Examples
+    --------
+    >>> sorted(service_set(["green", "red"], "services"))
+    ['green', 'red']
+    >>> try:
+    ...     service_set("green", "services")
+    ... except GeometryError as exc:
+    ...     print(exc)
+    services must be a set of names such as ['green'], got the string 'green'
+    """
+    if isinstance(services, str):
+        raise GeometryError(f"{what} must be a set of names such as [{services!r}], got the string {services!r}")
+    try:
+        return frozenset(services)
+    except TypeError:
+        raise GeometryError(f"{what} must be a set of names, got {services!r}") from None
+
+
 @dataclass(frozen=True)
 class Cell:
     """One cell of a decomposition: id, geometry (shapely, 2-D only), labels, reference point and diameter.
@@ -473,7 +495,7 @@ class Decomposition(BallQueries):
         >>> sorted(dec.labels_for(0, {"green", "red"})), sorted(dec.labels_for(0, {"red"}))
         (['green'], [])
         """
-        return self.labels(cell_id) & frozenset(services)
+        return self.labels(cell_id) & service_set(services, "labels_for: services")
 
     def cells_with(self, service: str) -> frozenset[int]:
         """All cells offering ``service``.

@@ -28,7 +28,7 @@ from ..dynamics.bounds import ParameterError
 from ..dynamics.coupled import CoupledSystem
 from ..errors import MitlplanError
 from ..exact import format_fraction, to_fraction
-from .decomposition import Decomposition, GeometryError
+from .decomposition import Decomposition, GeometryError, service_set
 from .landing import landing_point  # noqa: F401 - re-exported
 
 
@@ -169,6 +169,9 @@ def neighbour_tuple(system: CoupledSystem, decomposition: Decomposition, agent: 
                     f"agent {system.names[j]!r} is not a neighbour of agent {system.names[agent]!r} (neighbours: "
                     f"{', '.join(str(system.names[k]) for k in nbrs)})"
                 )
+            if j in given and given[j] != cell:
+                raise TransitionError(f"neighbour_cells names agent {system.names[j]!r} twice (by name and by "
+                                      f"index) with different cells, {given[j]!r} and {cell!r}")  # fmt: skip
             given[j] = cell
         missing = [system.names[j] for j in nbrs if j not in given]
         if missing:
@@ -291,8 +294,7 @@ def ball(decomposition: Decomposition, system: CoupledSystem, agent: Hashable, c
     xg = decomposition.centres
     xi = xg[decomposition._check_id(cell)]
     F = xg[list(nb)].sum(axis=0) - len(nb) * xi
-    if transitions == "paper":
-        return xi + float(h) * F, lam_f * system.v_max * float(h), F
+    # one formula for every centre (Post, its fast 2-D path, the reachable sets): a x + b sum_j x_j
     a, b = transition_coefficients(len(nb), h, transitions)
     return a * xi + b * xg[list(nb)].sum(axis=0), lam_f * system.v_max * b, F
 
@@ -486,10 +488,9 @@ class AgentAbstraction:
         object.__setattr__(self, "lam", lam_f)
         object.__setattr__(self, "dt", h)
         if self.services is not None:
-            object.__setattr__(self, "services", frozenset(self.services))
+            object.__setattr__(self, "services", service_set(self.services, f"agent {self.agent!r}: services"))
         dec, xg = self.decomposition, self.decomposition.centres
         n_i = len(self.system.neighbors(i))
-        hf = float(h)
         a, b = transition_coefficients(n_i, h, self.transitions)  # paper: a = 1 - N_i dt, b = dt
         paper = self.transitions == "paper"
         r = lam_f * self.system.v_max * b
@@ -507,15 +508,12 @@ class AgentAbstraction:
         else:
 
             def _post(cell: int, nb: tuple[int, ...]) -> frozenset[int]:
-                xi = xg[cell]
-                c = xi + hf * (xg[list(nb)].sum(axis=0) - n_i * xi) if paper else a * xi + b * xg[list(nb)].sum(
-                    axis=0)  # fmt: skip
-                return dec.cells_in_ball(c, r)
+                return dec.cells_in_ball(a * xg[cell] + b * xg[list(nb)].sum(axis=0), r)
 
         def _trans(cell: int, nb: tuple[int, ...], target: int) -> CellTransition:
             xi = xg[cell]
             F = xg[list(nb)].sum(axis=0) - n_i * xi
-            c = xi + hf * F if paper else a * xi + b * xg[list(nb)].sum(axis=0)
+            c = a * xi + b * xg[list(nb)].sum(axis=0)
             if target not in _cached_post(cell, nb):
                 raise TransitionError(
                     f"agent {self.system.names[i]!r}: cell {target} is not in Post({cell}, neighbours in "

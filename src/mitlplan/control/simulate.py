@@ -404,9 +404,15 @@ def simulate(system: CoupledSystem, decomposition: Decomposition, joint_cells: S
 
 def _read_start(system: CoupledSystem, decomposition: Decomposition, plan: np.ndarray, x0: object) -> np.ndarray:
     """``x0`` as an ``(N, dim)`` array, every agent inside its starting cell ``plan[0]``."""
-    x = np.asarray(x0, dtype=float)
+    try:
+        x = np.asarray(x0, dtype=float)
+    except (TypeError, ValueError):
+        raise TransitionError(f"x0 must be the agents' positions, shape ({system.n_agents}, {system.dim}), got "
+                              f"{x0!r}") from None  # fmt: skip
     if x.shape != (system.n_agents, system.dim):
         raise TransitionError(f"x0 must have shape ({system.n_agents}, {system.dim}), got {x.shape}")
+    if not np.isfinite(x).all():
+        raise TransitionError(f"x0 must be finite positions, got {x.tolist()}")
     found = decomposition.cells_at(x)
     bad = [i for i in range(system.n_agents) if found[i] != plan[0, i]]
     if bad:

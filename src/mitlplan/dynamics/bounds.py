@@ -605,9 +605,11 @@ def check_parameters(system: CoupledSystem, *, R: object, lam: object, dmax: obj
         except (TypeError, ValueError):
             raise ParameterError(f"x0 must be the agents' positions, shape ({system.n_agents}, {system.dim})"
                                  f", got {x0!r}") from None  # fmt: skip
-        if start.shape != (system.n_agents, system.dim) or not np.all(np.isfinite(start)):
+        if start.shape != (system.n_agents, system.dim):
             raise ParameterError(f"x0 must be finite positions of shape ({system.n_agents}, {system.dim}), got "
                                  f"shape {start.shape}")  # fmt: skip
+        if not np.all(np.isfinite(start)):
+            raise ParameterError(f"x0 must be finite positions, got {start.tolist()}")
     v = system.v_max
     b = _bounds_unchecked(system, r, lam_f, bound, lipschitz)
     r_min = b.R_min

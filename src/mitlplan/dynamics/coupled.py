@@ -154,6 +154,22 @@ class CoupledSystem:
             f"0..{self.n_agents - 1}"
         )
 
+    @property
+    def D(self) -> np.ndarray:  # noqa: N802 - the paper's symbol
+        """The incidence matrix ``D`` (the paper's symbol; the same array as :attr:`incidence`).
+
+        Examples
+        --------
+        >>> CoupledSystem(3, [(0, 1), (1, 2)], v_max=10).D.tolist()
+        [[1.0, 0.0], [-1.0, 1.0], [0.0, -1.0]]
+        """
+        return self.incidence
+
+    @property
+    def L(self) -> np.ndarray:  # noqa: N802 - the paper's symbol
+        """The Laplacian ``L = D D^T`` (the paper's symbol; the same array as :attr:`laplacian`)."""
+        return self.laplacian
+
     def neighbors(self, i: Hashable) -> tuple[int, ...]:
         """``N(i)``: the indices of agent ``i``'s neighbours, ascending.
 
@@ -223,9 +239,15 @@ class CoupledSystem:
 
     # ----------------------------------------------------------------- dynamics
     def _state(self, x: object) -> np.ndarray:
-        arr = np.asarray(x, dtype=float)
+        try:
+            arr = np.asarray(x, dtype=float)
+        except (TypeError, ValueError):
+            raise GraphError(f"expected positions as numbers of shape ({self.n_agents}, {self.dim}), got "
+                             f"{x!r}") from None  # fmt: skip
         if arr.shape != (self.n_agents, self.dim):
             raise GraphError(f"expected positions of shape ({self.n_agents}, {self.dim}), got shape {arr.shape}")
+        if not np.isfinite(arr).all():
+            raise GraphError(f"expected finite positions, got {arr.tolist()}")
         return arr
 
     def coupling(self, x: object) -> np.ndarray:
