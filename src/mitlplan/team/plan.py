@@ -455,13 +455,13 @@ class Problem:
             return any(isinstance(s, frozenset) and not s for s in specs)
 
         def post(i: int, cell: int, specs: tuple) -> frozenset:
-            if nowhere(specs):
-                return frozenset()
-            if any(isinstance(s, frozenset) for s in specs):
-                if all(len(s) == 1 for s in specs if isinstance(s, frozenset)):
-                    specs = tuple(next(iter(s)) if isinstance(s, frozenset) else s for s in specs)
-                else:
+            sets = [s for s in specs if isinstance(s, frozenset)]  # none in the exact queries of the searches
+            if sets:
+                if not all(sets):  # a neighbour with no possible cell
+                    return frozenset()
+                if any(len(s) > 1 for s in sets):
                     return over_post(i, cell, specs)
+                specs = tuple(next(iter(s)) if isinstance(s, frozenset) else s for s in specs)
             return abstractions[i].post_fast(cell, specs)
 
         def balls(cells, specs: tuple):
