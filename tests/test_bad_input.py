@@ -6,11 +6,28 @@ from __future__ import annotations
 import numpy as np
 import pytest
 
-from mitlplan import WTS, atoms, horizon
+from mitlplan import WTS, TimedWord, atoms, find_accepting_run, horizon, parse_mitl
 from mitlplan.abstraction import Box, Region, decompose
 from mitlplan.dynamics import CoupledSystem, check_parameters
 from mitlplan.errors import MitlplanError
 from mitlplan.team.plan import AgentTask, Problem
+
+
+class _Implicit:
+    """A two-state implicit system whose ``successors`` and ``label`` return what it is given."""
+
+    def __init__(self, duration=1, label=frozenset({"on"})) -> None:
+        self.duration, self.on = duration, label
+
+    def initial_states(self):
+        return (0,)
+
+    def label(self, state):
+        return self.on if state else frozenset()
+
+    def successors(self, state):
+        return [(1 - state, self.duration, None)]
+
 
 SYSTEM = CoupledSystem(2, [(0, 1)], v_max=10)
 DEC = decompose([(0, 2), (0, 1)], cell_size=1)
@@ -35,6 +52,18 @@ TASKS = (AgentTask("a", (0.5, 0.5), frozenset(), "true"), AgentTask("b", (1.5, 0
         (lambda: Problem(SYSTEM, DEC, TASKS, lam=0.5, dt=-1, horizon=3), MitlplanError, "dt must be > 0, got -1"),
         (lambda: WTS.from_dict({"states": ["s"], "initial": ["s"], "transitions": [], "labels": 0}), MitlplanError,
          "labels must be a mapping"),
+        (lambda: WTS(states=["s"], initial=["s"], transitions=[("s", "s", -1)]), MitlplanError,
+         r"duration must be > 0 \(Def. WTS\), got -1"),
+        (lambda: TimedWord.lasso(prefix=[], loop=[({"a"}, 0)], period=-1), MitlplanError,
+         "period -1 must exceed the loop's time span 0"),
+        (lambda: TimedWord.from_json([{"labels": ["a"], "time": "0", "x": 1}]), MitlplanError,
+         r"expected exactly the keys 'labels' and 'time', got \['labels', 'time', 'x'\]"),
+        (lambda: find_accepting_run("notawts", parse_mitl("F a")), TypeError,
+         r"expected a WTS or a transition system with initial_states\(\)"),
+        (lambda: find_accepting_run(_Implicit(duration="x"), parse_mitl("G F on"), durations=[1]), MitlplanError,
+         "a duration returned by successors"),
+        (lambda: find_accepting_run(_Implicit(label="on"), parse_mitl("G F on"), durations=[1]), MitlplanError,
+         r"label\(1\) must return a set of atoms, got the string 'on'"),
         (lambda: DEC.cells_in_ball((np.nan, 0.5), 0.5), MitlplanError, r"centre must be a finite point with 2 coord"),
         (lambda: DEC.cells_in_ball((0.5, 0.5, 0.5), 0.5), MitlplanError, "with 2 coordinates, got"),
         (lambda: DEC.cells_in_ball((0.5, 0.5), np.inf), MitlplanError, "radius must be a finite number >= 0, got inf"),

@@ -273,6 +273,28 @@ def test_a_slow_system_is_stopped_at_its_timeout_not_hundreds_of_states_later(te
     assert 1 <= system.calls <= 30
 
 
+class _Chain:
+    """The unbounded chain 0 -> 1 -> 2 -> ... (no lasso at all)."""
+
+    def initial_states(self):
+        return (0,)
+
+    def label(self, state) -> frozenset:
+        return frozenset()
+
+    def successors(self, state) -> list:
+        return [(state + 1, 1, None)]
+
+
+@pytest.mark.parametrize("max_states", [2000, 5000, 40_000])
+def test_max_states_bounds_the_loop_search_and_its_component_labelling(max_states):
+    """The accepting node's quick loop search stops at its node limit and the strongly connected components are
+    labelled next: those nodes count as expanded states too, so the budget stops an endless chain."""
+    with pytest.raises(SearchBudgetExceeded, match=f"max_states={max_states}") as info:
+        search_accepting_run(_Chain(), parse_mitl("true"), durations=[1], max_states=max_states, timeout=60)
+    assert info.value.stats["product_states"] == max_states + 1
+
+
 def test_exists_run_found_when_enumeration_finds_one():
     T = WTS(states=["a", "b"], initial=["a"], transitions=[("a", "b", 1), ("b", "a", 2), ("b", "b", 1)],
             labels={"b": {"p"}})
@@ -403,3 +425,21 @@ def test_packages_offer_their_main_names():
         assert set(package.__all__) <= set(dir(package))
         with pytest.raises(AttributeError, match="has no attribute 'nothing'"):
             package.nothing  # noqa: B018
+
+
+@pytest.mark.parametrize("duration", [0.5, "0.5", "1/2", Fraction(1, 2)])
+def test_an_implicit_system_may_return_durations_in_any_time_format(duration):
+    """Floats (read through their shortest decimal), decimal and ratio strings, Fractions: as everywhere else."""
+
+    class Blink:
+        def initial_states(self):
+            return (0,)
+
+        def label(self, state):
+            return frozenset({"on"}) if state else frozenset()
+
+        def successors(self, state):
+            return [(1 - state, duration, None)]
+
+    run = find_accepting_run(Blink(), parse_mitl("G F[0,0.5] on"), durations=[Fraction(1, 2)])
+    assert run is not None and run.cost == 1 and run.times[1] == Fraction(1, 2)

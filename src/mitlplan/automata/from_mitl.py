@@ -44,9 +44,13 @@ Monitors that are done no longer read their clock, so the product's inactive-clo
 from __future__ import annotations
 
 import itertools
+from collections import deque
 from collections.abc import Iterable
 from dataclasses import dataclass
 from fractions import Fraction
+from functools import lru_cache
+
+import numpy as np
 
 from ..errors import UnsupportedFormulaError
 from ..logic import ast
@@ -54,6 +58,7 @@ from ..logic.simplify import simplify
 from .tba import TBA, ClockAtom, ClockConstraint, conjunction, disjunction, is_propositional, label_holds
 
 MAX_ATOMS = 12
+MAX_LOCATIONS = 2000  # tba_from_mitl's default size limit (locations; edges: 100 per location)
 
 
 # ------------------------------------------------------------------------------------------------ regions
@@ -235,7 +240,7 @@ def _branches(phi: ast.Formula) -> list[tuple[ast.Formula, ...]]:
 
 
 # ------------------------------------------------------------------------------------------ construction
-def tba_from_mitl(phi: ast.Formula | str, *, name: str = "tba") -> TBA:
+def tba_from_mitl(phi: ast.Formula | str, *, name: str = "tba", max_locations: int = MAX_LOCATIONS) -> TBA:
     """An explicit TBA accepting exactly the timed words satisfying ``phi`` (see the module docstring).
 
     Parameters
@@ -245,6 +250,9 @@ def tba_from_mitl(phi: ast.Formula | str, *, name: str = "tba") -> TBA:
         ``p U_I q``, ``p R_I q``, ``X_I p`` with propositional ``p``, ``q``.
     name : str, optional
         The automaton's name (default ``"tba"``).
+    max_locations : int, optional
+        Size limit (default 2,000): the automaton grows exponentially with the number of timed conjuncts, and
+        beyond ``max_locations`` locations or ``100 * max_locations`` edges the construction stops with an error.
 
     Returns
     -------
@@ -258,7 +266,8 @@ def tba_from_mitl(phi: ast.Formula | str, *, name: str = "tba") -> TBA:
     MITLSyntaxError
         If the text does not parse.
     UnsupportedFormulaError
-        If the formula is outside the supported fragment or has too many atoms.
+        If the formula is outside the supported fragment, has too many atoms, or its automaton exceeds
+        ``max_locations``.
 
     Examples
     --------
@@ -282,6 +291,8 @@ find_accepting_run, handles every formula)
         phi = parse_mitl(phi)
     if not isinstance(phi, ast.Formula):
         raise TypeError(f"expected a Formula or formula text, got {type(phi).__name__}")
+    if isinstance(max_locations, bool) or not isinstance(max_locations, int) or max_locations < 1:
+        raise ValueError(f"max_locations must be a whole number >= 1, got {max_locations!r}")
     atoms = sorted(ast.atoms(phi))
     if len(atoms) > MAX_ATOMS:
         raise UnsupportedFormulaError(f"{phi}: {len(atoms)} atoms; tba_from_mitl handles at most {MAX_ATOMS}")
@@ -333,12 +344,20 @@ find_accepting_run, handles every formula)
                 raw_initial.append((b, states, v))
     edges: dict[tuple, dict[tuple, tuple]] = {}  # source (b, states) -> target raw location -> guard key
     seen_states: list[tuple] = []
-    frontier = list(dict.fromkeys((loc[0], loc[1]) for loc in raw_initial))
+    frontier = deque(dict.fromkeys((loc[0], loc[1]) for loc in raw_initial))
+    queued = set(frontier)
     reachable: set[tuple] = set(raw_initial)
+    n_edges = 0
     while frontier:
-        key = frontier.pop(0)
+        key = frontier.popleft()
         if key in edges:
             continue
+        if len(reachable) > max_locations or n_edges > 100 * max_locations:
+            raise UnsupportedFormulaError(
+                f"{phi}: its explicit automaton has more than {max_locations} locations or {100 * max_locations} "
+                "edges (the construction is exponential in the timed conjuncts); raise max_locations, or plan "
+                "with the exact engine (find_accepting_run), which handles every formula"
+            )
         seen_states.append(key)
         b, states = key
         ms = [monitors[leaf] for leaf in branches[b]]
@@ -361,9 +380,11 @@ find_accepting_run, handles every formula)
                     out[target] = tuple(rs for _, rs in combo)
                     reachable.add(target)
                     nxt = (b, target[1])
-                    if nxt not in edges and nxt not in frontier:
+                    if nxt not in edges and nxt not in queued:
                         frontier.append(nxt)
+                        queued.add(nxt)
         edges[key] = out
+        n_edges += len(out)
 
     # Merge locations that differ only in v and have identical incoming guards and initial status.
     initial_set = set(raw_initial)
@@ -392,12 +413,13 @@ find_accepting_run, handles every formula)
     for src_key in seen_states:
         for tgt, g in sorted(edges[src_key].items(), key=lambda kv: _loc_key(kv[0])):
             succ_of.setdefault(src_key, []).append((merged[tgt], g))
-    k = 0
+    k, ordered = 0, set(order)
     while k < len(order):
         b, states, _vs = order[k]
         for tgt, _ in succ_of.get((b, states), []):
-            if tgt not in order:
+            if tgt not in ordered:
                 order.append(tgt)
+                ordered.add(tgt)
         k += 1
     names = {key: f"q{i}" for i, key in enumerate(order)}
 
@@ -459,13 +481,19 @@ def _label_formula(args: list[ast.Formula], chosen: Iterable[tuple[bool, ...]],
     if not care_off:
         return ast.TRUE
     n = len(args)
+    # every cube (None = any, False, True per argument) as bit masks: v matches it iff v & care == value
+    all_cubes, care, value = _cubes(n)
+    ons = sorted(on)
+    on_bits, off_bits = (np.array([_bits(v) for v in vs], dtype=np.int64) for vs in (ons, sorted(care_off)))
     cubes = []
-    for cube in itertools.product((None, False, True), repeat=n):
-        if any(all(c is None or c == v[i] for i, c in enumerate(cube)) for v in care_off):
-            continue
-        covered = frozenset(v for v in on if all(c is None or c == v[i] for i, c in enumerate(cube)))
-        if covered:
-            cubes.append((sum(c is not None for c in cube), cube, covered))
+    for lo in range(0, len(all_cubes), 4096):  # in chunks: (cubes x assignments) boolean tables
+        c, w = care[lo : lo + 4096, None], value[lo : lo + 4096, None]
+        clean = ~((off_bits[None, :] & c) == w).any(axis=1)
+        covers = (on_bits[None, :] & c) == w
+        for k in np.flatnonzero(clean & covers.any(axis=1)):
+            cube = all_cubes[lo + k]
+            covered = frozenset(ons[j] for j in np.flatnonzero(covers[k]))
+            cubes.append((sum(x is not None for x in cube), cube, covered))
     cubes.sort(key=lambda t: (t[0], -len(t[2]), str(t[1])))
     left = set(on)
     picked = []
@@ -484,6 +512,19 @@ def _label_formula(args: list[ast.Formula], chosen: Iterable[tuple[bool, ...]],
     for t in terms[1:]:
         out = ast.Or(out, t)
     return out
+
+
+def _bits(v: tuple[bool, ...]) -> int:
+    return sum(1 << i for i, b in enumerate(v) if b)
+
+
+@lru_cache(maxsize=16)
+def _cubes(n: int) -> tuple[list[tuple], np.ndarray, np.ndarray]:
+    """Every cube over ``n`` arguments, in ``itertools.product`` order, with its care and value bit masks."""
+    cubes = list(itertools.product((None, False, True), repeat=n))
+    care = np.array([sum(1 << i for i, c in enumerate(cube) if c is not None) for cube in cubes], dtype=np.int64)
+    value = np.array([sum(1 << i for i, c in enumerate(cube) if c) for cube in cubes], dtype=np.int64)
+    return cubes, care, value
 
 
 def _negate(phi: ast.Formula) -> ast.Formula:

@@ -69,10 +69,10 @@ def _read_letters(pairs: Iterable[object], what: str) -> tuple[Letter, ...]:
                 continue
         where = f"{what}[{index}]"
         if isinstance(pair, Mapping):
-            try:
-                pair = (pair["labels"], pair["time"])
-            except KeyError:
-                raise WordError(f"{where}: expected keys 'labels' and 'time', got {sorted(pair)}") from None
+            if set(pair) != {"labels", "time"}:
+                raise WordError(f"{where}: expected exactly the keys 'labels' and 'time', got "
+                                f"{sorted(map(str, pair))}")  # fmt: skip
+            pair = (pair["labels"], pair["time"])
         try:
             labels, time = pair  # type: ignore[misc]
         except (TypeError, ValueError):
@@ -191,7 +191,7 @@ class TimedWord:
         if not cycle:
             raise WordError("the loop of a lasso must have at least one position")
         try:
-            p = to_fraction(period, what="period")
+            p = to_fraction(period, what="period", allow_negative=True)  # must exceed the span: checked below
         except TimeValueError as exc:
             raise WordError(str(exc)) from None
         _check_increasing(head + cycle, "lasso")

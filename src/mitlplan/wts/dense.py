@@ -47,6 +47,7 @@ MAX_NODES = 8_000_000
 MAX_EDGES = 24_000_000
 _CROSS_EDGES = 1_000_000  # up to this many edges the whole cross product S x Q is built at once (no levels)
 _EXACT = 2**53  # integers below this are exact in float64 (scipy.sparse.csgraph's distances)
+OVER_BUDGET = "its reachable part exceeds max_states"  # why the dense search declined: the caller's state budget
 
 
 class DenseProduct:
@@ -218,7 +219,8 @@ def _reachable_edges(src, dst, letter, moves, initial_pairs, n_states: int, Q: i
     frontier = np.unique(np.array([s * Q + q for s, q in initial_pairs], dtype=np.int64))
     visited[frontier] = True
     rows, cols, trans = [], [], []
-    n_edges = 0
+    n_edges, n_nodes = 0, len(frontier)
+    room = None if budget.max_states is None else budget.max_states - budget.states
     while len(frontier):
         node, t = _ragged(frontier, out_ptr[frontier // Q], out_ptr[frontier // Q + 1], by_source)
         key = (node % Q) * L + letter[t]
@@ -234,6 +236,9 @@ def _reachable_edges(src, dst, letter, moves, initial_pairs, n_states: int, Q: i
             return f"more than {max_edges} product edges"
         frontier = np.unique(v[~visited[v]])
         visited[frontier] = True
+        n_nodes += len(frontier)
+        if room is not None and n_nodes > room:  # the search would exceed max_states: stop building
+            return OVER_BUDGET
         budget.check_time()
     return rows, cols, trans, visited
 

@@ -188,8 +188,8 @@ def lasso_search(
 
 
 def _label_components(root: tuple, succ, scc: dict, budget: Budget) -> None:
-    """Tarjan's algorithm (iterative) on everything reachable from ``root``; labelled nodes are skipped. The time
-    limit of ``budget`` is checked every 1,024 new nodes."""
+    """Tarjan's algorithm (iterative) on everything reachable from ``root``; labelled nodes are skipped. Each new
+    node counts as an expanded state of ``budget`` (its ``max_states`` and time limit)."""
     index: dict = {}
     low: dict = {}
     stack: list = []
@@ -207,8 +207,7 @@ def _label_components(root: tuple, succ, scc: dict, budget: Budget) -> None:
                 continue
             if nxt not in index:
                 index[nxt] = low[nxt] = next(counter)
-                if not len(index) & 1023:
-                    budget.check_time()
+                budget.count_state()
                 stack.append(nxt)
                 on_stack.add(nxt)
                 work.append((nxt, iter(succ(nxt))))

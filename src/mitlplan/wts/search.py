@@ -30,8 +30,8 @@ from fractions import Fraction
 from typing import Any, Protocol
 
 from ..automata.alternating import FormulaAutomaton
-from ..errors import SearchBudgetExceeded, WTSError, warn_user
-from ..exact import common_denominator, format_fraction
+from ..errors import SearchBudgetExceeded, TimeValueError, WTSError, warn_user
+from ..exact import common_denominator, format_fraction, to_fraction
 from ..logic import ast
 from ..logic.semantics import holds
 from ..logic.simplify import evaluate_propositional
@@ -39,7 +39,7 @@ from ..logic.words import TimedWord
 from .budget import Budget, check_budget
 from .cheapest import SHORT_PATHS, SHORT_POSITIONS, cheapest_lasso, enumerable, small_enough
 from .deadlines import missed_deadline, recurrent_goals
-from .dense import build_dense_product, dense_lasso_search
+from .dense import OVER_BUDGET, build_dense_product, dense_lasso_search
 from .graph import dijkstra, finite_search, lasso_search  # noqa: F401 - dijkstra re-exported
 from .readings import warn_short_horizon, warn_short_run
 from .wts import WTS
@@ -320,7 +320,10 @@ class _Product:
     def label(self, s: Hashable) -> frozenset:
         found = self._labels.get(s)
         if found is None:
-            found = self._labels[s] = frozenset(self.system.label(s))
+            labels = self.system.label(s)
+            if isinstance(labels, str):  # frozenset would split it into letters
+                raise WTSError(f"label({s!r}) must return a set of atoms, got the string {labels!r}")
+            found = self._labels[s] = frozenset(labels)
         return found
 
     @staticmethod
@@ -331,6 +334,11 @@ class _Product:
         return int(scaled)
 
     def ticks(self, duration: Fraction) -> int:
+        if not isinstance(duration, Fraction | int) or isinstance(duration, bool):  # from an implicit system
+            try:
+                duration = to_fraction(duration, what="a duration returned by successors()")
+            except TimeValueError as exc:
+                raise WTSError(str(exc)) from None
         key = (duration.numerator, duration.denominator)  # hashing a Fraction is slow; its parts are ints
         found = self._ticks.get(key)
         if found is None:
@@ -633,6 +641,9 @@ def search_accepting_run(
         durations = wts.durations()
         _warn_unused_atoms(wts, phi)
         warned = horizon is not None and warn_short_horizon(wts, phi, horizon)
+    elif not all(callable(getattr(system, name, None)) for name in ("initial_states", "label", "successors")):
+        raise TypeError(f"expected a WTS or a transition system with initial_states(), label(state) and "
+                        f"successors(state), got {type(system).__name__} {system!r}"[:300])  # fmt: skip
     elif durations is None:
         raise ValueError("an implicit transition system needs durations=... (every duration it can use)")
     if method == "dense" and (wts is None or horizon is not None):
@@ -712,10 +723,10 @@ def _lasso(wts: WTS | None, product: _Product, budget: Budget, method: str) -> t
             found = dense_lasso_search(dense, budget, min_weight=product.min_ticks)
             if found != "budget":
                 return found, "dense"
-            if method == "dense":
-                raise SearchBudgetExceeded(f"search exceeded max_states={budget.max_states} product states",
-                                           stats=budget.stats())  # fmt: skip
-            dense = "its reachable part exceeds max_states"
+            dense = OVER_BUDGET
+        if method == "dense" and dense == OVER_BUDGET:
+            raise SearchBudgetExceeded(f"search exceeded max_states={budget.max_states} product states",
+                                       stats=budget.stats())  # fmt: skip
         if method == "dense":
             raise ValueError(f"the dense search does not apply here: {dense}")
         log.info("dense search declined (%s); searching on the fly", dense)

@@ -82,7 +82,7 @@ def _read_transition(item: object, index: int) -> Transition:
     else:
         source, action, target, duration = item
     try:
-        d = to_fraction(duration, what=f"transitions[{index}] duration")
+        d = to_fraction(duration, what=f"transitions[{index}] duration", allow_negative=True)  # > 0: below
     except TimeValueError as exc:
         raise WTSError(str(exc)) from None
     if d <= 0:
