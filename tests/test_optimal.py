@@ -35,15 +35,14 @@ def random_plan(rng, steps):
 
 
 def integrate(system, res, substeps, samples_per_step):
-    """The samples at ``k dt`` from solve_ivp under the piecewise-constant inputs read off ``res.v``."""
-    q = -(-samples_per_step // substeps)
-    block = substeps * q + 1
+    """The samples at ``k dt`` from solve_ivp under the piecewise-constant inputs read off ``res.v`` (each piece's
+    input where ``res.t`` first reaches the piece's middle)."""
     x = res.samples[0].ravel().copy()
     out = [x.reshape(system.n_agents, -1).copy()]
     hs = float(res.sample_times[1]) / substeps
     for k in range(len(res.sample_times) - 1):
         for s in range(substeps):
-            u = res.v[k * block + s * q + 1]
+            u = res.v[np.searchsorted(res.t, float(res.sample_times[k]) + (s + 0.5) * hs)]
 
             def rhs(_t, y, u=u):
                 return (-(system.laplacian @ y.reshape(system.n_agents, -1)) + u).ravel()

@@ -140,6 +140,7 @@ def test_other_field_errors_name_their_path(base):
         (("v_max",), "ten", r"v_max: expected a number, got 'ten'"),
         (("v_max",), float("inf"), r"v_max: Input should be a finite number"),
         (("abstraction", "lam"), "half", r"abstraction\.lam: expected a number"),
+        (("abstraction", "lam"), float("nan"), r"abstraction\.lam: Input should be a finite number"),
         (("workspace",), 5, r"workspace: workspace must be a box"),
         (("abstraction", "cell_size"), [1, 1, 1], r"cell_size must be one number or one per axis \(2\)"),
     ],

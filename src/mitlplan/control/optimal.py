@@ -139,8 +139,9 @@ def optimal_inputs(system: CoupledSystem, decomposition: Decomposition, joint_ce
         for s in range(m):
             u = inputs[k * m + s]
             t0 = float(k * h) + s * hs
-            for r, (Ar, Br) in zip(fractions if s == 0 else fractions[1:], parts if s == 0 else parts[1:],
-                                   strict=True):  # fmt: skip
+            # each piece from its own start: a switch time appears twice, with the ending and the new input (as
+            # every k dt does between steps)
+            for r, (Ar, Br) in zip(fractions, parts, strict=True):
                 tk.append(t0 + float(r))
                 xk.append(Ar @ x + Br @ u)
                 vk.append(u)

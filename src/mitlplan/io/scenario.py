@@ -141,7 +141,8 @@ class AbstractionSpec(_Strict):
     ...     print("give 'cell_size'" in str(exc))
     True
     """
-    lam: Real = Field(ge=0, lt=1, description="share of v_max left for the free part of the transition law")
+    lam: Real = Field(ge=0, lt=1, allow_inf_nan=False,
+                      description="share of v_max left for the free part of the transition law")  # fmt: skip
     dt: str  # exact text ("1/10"), written by _exact_dt from a number or a text
     cell_size: Number | list[Number] | None = None
     dmax: Number | None = None
