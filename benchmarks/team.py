@@ -156,13 +156,16 @@ def fine_star(timeout: float) -> None:
 
 def auto_stars(timeout: float) -> None:
     """``synthesize(strategy="auto")`` end to end on the spread-out stars as the family defines them (the paper's
-    transitions, ``N_i dt = 1.8`` for the hub of ten): the transitions its plan was found with, and step 5."""
-    print(f"\n== the spread-out stars with strategy 'auto' end to end (scenario transitions: paper), timeout "
+    transitions, ``N_i dt = 1.8`` for the hub of ten), and on the other 10-agent, 2,500-cell instances: the
+    transitions its plan was found with, and step 5."""
+    print(f"\n== the spread-out stars and the 10-agent, 2,500-cell instances with strategy 'auto' end to end (scenario "
+          f"transitions: paper), timeout "
           f"{timeout:g} s")  # fmt: skip
     print(f"{'instance':<14} {'cells':>5} {'status':<17} {'verified':<8} {'seconds':>7} {'transitions':<11} "
           f"{'paper s':>7} {'max |v|/v_max':>13}  method")  # fmt: skip
-    for n, g in ((6, 20), (8, 20), (10, 20), (10, 50)):
-        data = family(n, "star", g)
+    for n, graph, g in ((6, "star", 20), (8, "star", 20), (10, "star", 20), (10, "star", 50), (10, "formation", 50),
+                        (10, "path", 50)):  # fmt: skip
+        data = family(n, graph, g)
         problem = parse_scenario(data).problem()
         t0 = time.perf_counter()
         plan = synthesize(problem, strategy="auto", timeout=timeout)
