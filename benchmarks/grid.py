@@ -15,7 +15,6 @@ sides alike, and the fastest is shown.
 
 from __future__ import annotations
 
-import sys
 import time
 from functools import partial
 
@@ -132,7 +131,14 @@ def automaton_share(sizes: list[int]) -> None:
 
 
 if __name__ == "__main__":
-    if sys.argv[1:2] == ["--automaton-share"]:
-        automaton_share([int(a) for a in sys.argv[2:]] or [10, 20])
+    import argparse
+
+    ap = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
+    ap.add_argument("sizes", nargs="*", type=int, help="grid sizes N (default: 10 20 40 100 200; 10 20 with "
+                                                        "--automaton-share)")  # fmt: skip
+    ap.add_argument("--automaton-share", action="store_true", help="the automaton's steps' part of the engine's time")
+    args = ap.parse_args()
+    if args.automaton_share:
+        automaton_share(args.sizes or [10, 20])
     else:
-        main([int(a) for a in sys.argv[1:]] or [10, 20, 40, 100, 200])
+        main(args.sizes or [10, 20, 40, 100, 200])

@@ -307,14 +307,15 @@ def build_parser() -> argparse.ArgumentParser:
     def command(name: str, **kwargs) -> argparse.ArgumentParser:
         return sub.add_parser(name, parents=[common], **kwargs)
 
-    p = command("parse", help="print a formula normalized, its atoms and time horizon")
+    p = command("parse", help="print a formula normalized, its atoms, time horizon, negation normal form and "
+                              "whether it is MITL")  # fmt: skip
     p.add_argument("formula")
     p.set_defaults(func=_cmd_parse)
 
     p = command("check", help="decide whether a timed word (JSON) satisfies a formula")
     p.add_argument("formula")
     p.add_argument("wordfile", help='JSON: {"prefix": [[labels, time], ...], "loop": [...], "period": P}')
-    p.add_argument("--position", type=int, default=0)
+    p.add_argument("--position", type=int, default=0, help="the position to evaluate at (default 0)")
     p.set_defaults(func=_cmd_check)
 
     p = command("plan", help="find a time-optimal run of a WTS (YAML/JSON) satisfying a formula")
@@ -322,26 +323,29 @@ def build_parser() -> argparse.ArgumentParser:
     p.add_argument("formula")
     p.add_argument("--horizon", type=int, default=None, help="finite run of at most K transitions")
     p.add_argument("--json", default=None, metavar="OUT", help="also write the run as JSON")
-    p.add_argument("--max-states", type=int, default=2_000_000)
-    p.add_argument("--timeout", type=float, default=None, help="seconds")
+    p.add_argument("--max-states", type=int, default=2_000_000, help="product states (default 2,000,000)")
+    p.add_argument("--timeout", type=float, default=None, help="seconds (default: none)")
     p.add_argument("--method", choices=("auto", "on-the-fly", "dense"), default="auto",
                    help="lasso search: on the fly, dense (vectorised product), or auto (default: on the fly first)")
     p.set_defaults(func=_cmd_plan)
 
-    p = command("tba", help="write the timed Büchi automaton of a formula")
+    p = command("tba", help="write the explicit timed Büchi automaton of a formula (boolean combinations of F_I p, "
+                            "G_I p, p U_I q, p R_I q, X_I p with propositional p, q)")  # fmt: skip
     p.add_argument("formula")
-    p.add_argument("--format", choices=["dot", "tck", "uppaal"], default="dot")
+    p.add_argument("--format", choices=["dot", "tck", "uppaal"], default="dot", help="output format (default: dot)")
     p.add_argument("-o", "--output", default=None, help="file to write (default: standard output)")
     p.set_defaults(func=_cmd_tba)
 
     p = command("solve", help="plan and verify a team scenario (YAML)")
     p.add_argument("scenario")
-    p.add_argument("--out", default=None, help="folder for plan.json, trajectories.csv and figures")
-    p.add_argument("--figures", action="store_true", help="also write PNG and SVG figures and report.html")
+    p.add_argument("--out", default=None, help="folder for plan.json, trajectories.csv and figures (default: "
+                                               "write nothing, print the summary only)")  # fmt: skip
+    p.add_argument("--figures", action="store_true", help="also write PNG and SVG figures, an animation and "
+                                                          "report.html")  # fmt: skip
     p.add_argument("--strategy", default=None,
                    choices=["auto", "paper", "best_response", "repair", "prioritized", "centralized", "milp"])
-    p.add_argument("--max-states", type=int, default=None)
-    p.add_argument("--timeout", type=float, default=None, help="seconds")
+    p.add_argument("--max-states", type=int, default=None, help="product states (default: the scenario's)")
+    p.add_argument("--timeout", type=float, default=None, help="seconds (default: the scenario's)")
     p.add_argument("--transitions", choices=["paper", "flow"], default=None,
                    help="the abstraction's transitions: the paper's Euler step or the exact flow (practical mode)")
     p.add_argument("--realisation", choices=["auto", "law", "optimal"], default=None,

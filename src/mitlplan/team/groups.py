@@ -157,7 +157,7 @@ def best_response(model, automata, *, horizon, budget, reach=None, max_rounds=No
     for a in range(n):
         found = plan_agent(model, a, automata[a], horizon=horizon, reach=reach, budget=budget)
         if not found:
-            return SynthesisOutcome(None, "best response", proven_infeasible=True, stats={"rounds": 0})
+            return SynthesisOutcome(None, "best response iteration", proven_infeasible=True, stats={"rounds": 0})
         runs[a] = found[0][1]
     stats = {"rounds": 0, "replans": n, "joint_replans": 0, "joint_states": 0}
     if budget.max_states is not None:  # leave three quarters of what is left to the strategies after this one
