@@ -112,7 +112,8 @@ def test_the_explanation_of_infeasibility_keeps_to_its_time():
     none_left = explain_infeasible(problem, timeout=0)
     assert none_left.startswith("infeasible: no consistent joint run")
     assert "ran out" in none_left and "cannot meet" not in none_left
-    assert synthesize(problem, strategy="centralized", timeout=60).message == full
+    assert synthesize(problem, strategy="centralized", timeout=60).message == full.replace(
+        "every formula.", "every formula (proved by: centralized product (step 4)).", 1)  # fmt: skip
 
 
 def test_an_agent_without_a_next_cell_makes_the_problem_infeasible_not_a_crash():

@@ -3,6 +3,7 @@
 from fractions import Fraction
 
 import numpy as np
+import pytest
 import yaml
 from hypothesis import given, settings
 from hypothesis import strategies as st
@@ -196,3 +197,34 @@ def test_the_patrol_example_on_the_papers_workspace():
     assert "then a loop of" in plan.method
     for report in plan.agents:
         assert oracle_holds(report.formula, report.word)
+
+
+def _one_agent_cannot_alone():
+    """Agent 2's ``F G b & G F a`` is unsatisfiable on its own (``a`` and ``b`` are in different cells)."""
+    from mitlplan.abstraction import Region, decompose
+    from mitlplan.dynamics import CoupledSystem
+    from mitlplan.team.plan import Problem
+
+    labels = [((1, 0), "a"), ((0, 0), "a"), ((2, 0), "b"), ((1, 1), "b"), ((2, 1), "c")]
+    dec = decompose([(0, 3), (0, 2)], [Region([(x, x + 1), (y, y + 1)], lab) for (x, y), lab in labels], cell_size=1)
+    starts = [(2.5, 0.5), (1.5, 0.5), (2.5, 1.5)]
+    return Problem.build(CoupledSystem(3, [(0, 1), (1, 2)], v_max=20), dec, starts=starts,
+                         services=[{"a", "b", "c"}] * 3, formulas=["G F a", "G F[0,0.3] a & G F[0,0.3] b",
+                                                                   "F G b & G F a"],
+                         lam=0.5, dt="0.2", horizon=None)  # fmt: skip
+
+
+@pytest.mark.parametrize("strategy", ["auto", "best_response", "repair", "prioritized", "paper"])
+def test_an_agent_without_a_lasso_of_its_own_proves_infeasibility_before_the_joint_search(strategy):
+    from mitlplan.team.plan import synthesize
+
+    plan = synthesize(_one_agent_cannot_alone(), strategy=strategy, timeout=60)
+    assert plan.status == "infeasible"
+    assert plan.method == "agents alone (step 1, over-approximated)"
+    assert "centralized" not in plan.stats["stage_seconds"]
+    assert plan.stats["attempts"][-1]["alone"][-1] is False
+    assert plan.message.startswith("infeasible: no jointly consistent infinite run satisfies every formula (proved "
+                                   "by: agents alone")  # fmt: skip
+    assert "agent 2: cannot meet F G b & G F a even alone" in plan.message
+    complete = synthesize(_one_agent_cannot_alone(), strategy="centralized", timeout=60)
+    assert complete.status == "infeasible" and complete.method == "centralized product (step 4)"

@@ -56,6 +56,57 @@ def _ever_reachable(model: TeamModel, budget=None, max_steps: int = 10_000) -> l
     return reach
 
 
+def agents_alone(model: TeamModel, automata, *, budget, formulas: list[ast.Formula]):
+    """Lassos: the agents that have no lasso even alone (the paper's step 1, over-approximated), before the joint
+    lasso search.
+
+    Each agent is searched alone in its abstraction with its neighbours anywhere they can ever be
+    (:class:`_AgentAlone`, ``Post_i`` united over those cells: a superset of every joint run's moves). When one has no
+    lasso satisfying its formula, no joint lasso exists: the outcome is a proof of infeasibility. Each search gets
+    at most :data:`_EXPLAIN_STATES` states and an equal share of a quarter of the time left; an undecided agent
+    proves nothing.
+
+    Parameters
+    ----------
+    model : TeamModel
+        The team.
+    automata : list
+        Unused (the stage interface of :func:`~mitlplan.team.synthesis.synthesize_team`).
+    budget : Budget
+        The caller's budget; the searches' states are counted in it.
+    formulas : list of Formula
+        One per agent.
+
+    Returns
+    -------
+    SynthesisOutcome
+        No run; ``proven_infeasible`` and ``stats["alone"]`` (per agent: ``True``, ``False`` or ``None`` for
+        undecided).
+    """
+    from ..wts.search import search_accepting_run
+    from .synthesis import SynthesisOutcome
+
+    places = [agent[-1] for agent in _ever_reachable(model, budget)]
+    verdicts: list[bool | None] = []
+    for i, phi in enumerate(formulas):
+        seconds = budget.seconds_part(0.25 / len(formulas))
+        if seconds is not None and seconds <= 0:
+            verdicts.append(None)
+            continue
+        try:
+            result = search_accepting_run(_AgentAlone(model, i, places), phi, durations=[model.dt],
+                                          max_states=_EXPLAIN_STATES, timeout=seconds)  # fmt: skip
+            budget.count_states(result.stats.get("product_states", 0))
+            verdicts.append(result.run is not None)
+        except SearchBudgetExceeded as exc:
+            budget.count_states(exc.stats.get("product_states", 0))
+            verdicts.append(None)
+        if verdicts[-1] is False:
+            break
+    return SynthesisOutcome(None, "agents alone (step 1, over-approximated)", proven_infeasible=False in verdicts,
+                            stats={"alone": verdicts})  # fmt: skip
+
+
 def _positive_atoms(phi: ast.Formula) -> list[str]:
     """The atoms that occur un-negated in ``phi``'s negation normal form (the services it asks for)."""
     nodes = list(ast.nnf(phi).walk())
@@ -64,7 +115,7 @@ def _positive_atoms(phi: ast.Formula) -> list[str]:
     return sorted(name for name, count in occurrences.items() if count > 0)
 
 
-def explain_infeasible(problem: Problem, *, timeout: float | None = None) -> str:
+def explain_infeasible(problem: Problem, *, timeout: float | None = None, proof: str | None = None) -> str:
     """Which agents cannot meet their specification even alone, and when their goal cells first become reachable.
 
     Each agent is searched alone in its abstraction with its neighbours anywhere in their reachable cells (the
@@ -81,6 +132,8 @@ def explain_infeasible(problem: Problem, *, timeout: float | None = None) -> str
     timeout : float, optional
         Seconds for the whole explanation (default: none). When they run out, the agents not checked yet are
         listed as such, and the message says that the time ran out.
+    proof : str, optional
+        What proved the infeasibility (the outcome's method), named in the first line.
 
     Returns
     -------
@@ -92,9 +145,9 @@ def explain_infeasible(problem: Problem, *, timeout: float | None = None) -> str
     from .synthesis import plan_agent
 
     finite = problem.horizon is not None
-    head = ("infeasible: no consistent joint run satisfies every formula." if finite else
-            "infeasible: no jointly consistent infinite run satisfies every formula (the centralized product was "
-            "exhausted).")  # fmt: skip
+    head = ("infeasible: no consistent joint run satisfies every formula" if finite else
+            "infeasible: no jointly consistent infinite run satisfies every formula")  # fmt: skip
+    head += f" (proved by: {proof})." if proof else "."
     clock = Budget(None, timeout)
 
     def reach(model, budget):

@@ -631,7 +631,7 @@ def synthesize(
     stats["stage_seconds"] = {**seconds, **stats.get("stage_seconds", {})}
     if outcome.run is None:
         left = None if timeout is None else max(0.0, timeout - (time.perf_counter() - t0))
-        message = explain_infeasible(problem, timeout=left)
+        message = explain_infeasible(problem, timeout=left, proof=outcome.method)
         return TeamPlan("infeasible", outcome.method, problem, stats=stats, message=message)
 
     def verify(found):

@@ -762,6 +762,8 @@ def _synthesize(model: TeamModel, formulas: Sequence[ast.Formula], *, horizon: i
         if horizon is None and strategy != "centralized":  # lassos: a finite prefix, then a loop (team.lasso)
             outcome = run_stage("prefix and loop", prefix_and_loop, formulas=formulas, strategy=strategy,
                                 runs_per_agent=runs_per_agent, max_combinations=max_combinations)  # fmt: skip
+            if outcome.run is None and not outcome.proven_infeasible:  # before the joint lasso search
+                outcome = run_stage("agents alone", _agents_alone, formulas=formulas)
         if outcome is None or (outcome.run is None and not outcome.proven_infeasible):
             outcome = run_stage("centralized", centralized, horizon=horizon)
     except SearchBudgetExceeded as exc:  # keep what was tried before the budget ran out
@@ -769,6 +771,13 @@ def _synthesize(model: TeamModel, formulas: Sequence[ast.Formula], *, horizon: i
         raise
     outcome.stats = {**budget.stats(), "stage_seconds": stages, "attempts": attempts, "scale": scale}
     return outcome
+
+
+def _agents_alone(model, automata, **options) -> SynthesisOutcome:
+    """:func:`mitlplan.team.explain.agents_alone` (imported here: that module imports this one first)."""
+    from .explain import agents_alone
+
+    return agents_alone(model, automata, **options)
 
 
 # the centralized search and the joint responses live in their own modules; imported last, so that they can import
