@@ -59,6 +59,7 @@ def test_optimal_inputs_land_and_agree_with_an_independent_integration(seed, sub
     res = optimal_inputs(STAR, DEC, plan, x0, dt=DT, substeps=substeps, samples_per_step=6)
     assert res.method == "optimal" and res.landed_ok, res.failures()
     assert (res.sample_cells == np.array(plan)).all()
+    assert (np.diff(res.t) >= 0).all()  # switch times twice, as one float: never backwards
     assert np.abs(integrate(STAR, res, substeps, 6) - res.samples).max() < 1e-7
     norms = np.linalg.norm(res.v, axis=2) / STAR.v_max
     assert np.isclose(norms.max(axis=0), res.max_input_ratio).all()

@@ -233,9 +233,9 @@ def test_main_automata_names_are_importable_from_the_package():
 
 def test_tba_from_mitl_stops_at_its_size_limit_with_a_clear_error():
     """The explicit automaton grows exponentially with timed conjuncts: beyond ``max_locations`` it stops."""
-    seven = " & ".join(f"F[0,{i + 1}] a{i}" for i in range(7))
-    with pytest.raises(UnsupportedFormulaError, match="more than 2000 locations or 200000 edges"):
-        tba_from_mitl(seven)
+    eight = " & ".join(f"F[0,{i + 1}] a{i}" for i in range(8))
+    with pytest.raises(UnsupportedFormulaError, match=r"more than 5000 locations \(before merging\) or 500000 edges"):
+        tba_from_mitl(eight)
     with pytest.raises(UnsupportedFormulaError, match="more than 50 locations"):
         tba_from_mitl("F[0,1] a & F[0,2] b & F[0,3] c & F[0,4] d", max_locations=50)
     assert len(tba_from_mitl("F[0,1] a & F[0,2] b & F[0,3] c", max_locations=50).locations) == 27

@@ -283,7 +283,7 @@ def _cmd_tba(args: argparse.Namespace) -> int:
     if args.output and Path(args.output).suffix.lower() in (".png", ".svg", ".pdf", ".jpg", ".jpeg"):
         raise MitlplanError(f"{args.output}: the automaton is written as text ({args.format}); for a picture, "
                             "render the DOT text with Graphviz: mitlplan tba FORMULA | dot -Tpng -o tba.png")
-    text = render_tba(args.formula, args.format)
+    text = render_tba(args.formula, args.format, max_locations=args.max_locations)
     if args.output:
         from .io.results import write_text_atomic
 
@@ -334,6 +334,8 @@ def build_parser() -> argparse.ArgumentParser:
     p.add_argument("formula")
     p.add_argument("--format", choices=["dot", "tck", "uppaal"], default="dot", help="output format (default: dot)")
     p.add_argument("-o", "--output", default=None, help="file to write (default: standard output)")
+    p.add_argument("--max-locations", type=int, default=None,
+                   help="size limit of the construction (default 5,000 locations before merging)")
     p.set_defaults(func=_cmd_tba)
 
     p = command("solve", help="plan and verify a team scenario (YAML)")

@@ -433,7 +433,7 @@ def wts_tba_to_uppaal(wts: WTS, tba: TBA) -> str:
 
 
 # ------------------------------------------------------------------------------------------------ the CLI
-def render_tba(formula_text: str, fmt: str) -> str:
+def render_tba(formula_text: str, fmt: str, *, max_locations: int | None = None) -> str:
     """``mitlplan tba FORMULA --format dot|tck|uppaal``: the explicit TBA of a formula as text.
 
     Raises :class:`mitlplan.MITLSyntaxError` for bad text and :class:`mitlplan.UnsupportedFormulaError` outside
@@ -475,7 +475,8 @@ def render_tba(formula_text: str, fmt: str) -> str:
 
     if fmt not in FORMATS:
         raise ValueError(f"format must be one of {', '.join(FORMATS)}, got {fmt!r}")
-    tba = tba_from_mitl(formula_text)
+    tba = tba_from_mitl(formula_text) if max_locations is None else tba_from_mitl(formula_text,
+                                                                                  max_locations=max_locations)
     if fmt == "dot":
         return tba_to_dot(tba)
     if fmt == "tck":

@@ -58,7 +58,7 @@ from ..logic.simplify import simplify
 from .tba import TBA, ClockAtom, ClockConstraint, conjunction, disjunction, is_propositional, label_holds
 
 MAX_ATOMS = 12
-MAX_LOCATIONS = 2000  # tba_from_mitl's default size limit (locations; edges: 100 per location)
+MAX_LOCATIONS = 5000  # tba_from_mitl's default size limit (locations before merging; edges: 100 per location)
 
 
 # ------------------------------------------------------------------------------------------------ regions
@@ -251,8 +251,9 @@ def tba_from_mitl(phi: ast.Formula | str, *, name: str = "tba", max_locations: i
     name : str, optional
         The automaton's name (default ``"tba"``).
     max_locations : int, optional
-        Size limit (default 2,000): the automaton grows exponentially with the number of timed conjuncts, and
-        beyond ``max_locations`` locations or ``100 * max_locations`` edges the construction stops with an error.
+        Size limit (default 5,000): the automaton grows exponentially with the number of timed conjuncts, and
+        beyond ``max_locations`` locations (counted before equivalent ones are merged) or ``100 * max_locations``
+        edges the construction stops with an error.
 
     Returns
     -------
@@ -354,9 +355,10 @@ find_accepting_run, handles every formula)
             continue
         if len(reachable) > max_locations or n_edges > 100 * max_locations:
             raise UnsupportedFormulaError(
-                f"{phi}: its explicit automaton has more than {max_locations} locations or {100 * max_locations} "
-                "edges (the construction is exponential in the timed conjuncts); raise max_locations, or plan "
-                "with the exact engine (find_accepting_run), which handles every formula"
+                f"{phi}: its explicit automaton has more than {max_locations} locations (before merging) or "
+                f"{100 * max_locations} edges (the construction is exponential in the timed conjuncts); raise "
+                "max_locations (mitlplan tba --max-locations), or plan with the exact engine (find_accepting_run), "
+                "which handles every formula"
             )
         seen_states.append(key)
         b, states = key

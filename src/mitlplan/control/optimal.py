@@ -138,11 +138,10 @@ def optimal_inputs(system: CoupledSystem, decomposition: Decomposition, joint_ce
         tk, xk, vk = [], [], []
         for s in range(m):
             u = inputs[k * m + s]
-            t0 = float(k * h) + s * hs
             # each piece from its own start: a switch time appears twice, with the ending and the new input (as
-            # every k dt does between steps)
-            for r, (Ar, Br) in zip(fractions, parts, strict=True):
-                tk.append(t0 + float(r))
+            # every k dt does between steps); both from one expression, so the two are the same float
+            for j, (Ar, Br) in enumerate(parts):
+                tk.append(float(k * h) + (s * q + j) * hs / q)
                 xk.append(Ar @ x + Br @ u)
                 vk.append(u)
             x = xk[-1]

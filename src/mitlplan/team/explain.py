@@ -20,6 +20,8 @@ if TYPE_CHECKING:
     from .plan import Problem
 
 _EXPLAIN_STATES = 200_000  # product states per agent for the "can it meet its formula alone?" check
+_ALONE_STATES = 50_000  # the lasso stage "agents alone": product states per agent (a budget of its own) ...
+_ALONE_SECONDS = 5.0  # ... and seconds in all (at most a quarter of the time left)
 
 
 class _AgentAlone:
@@ -62,9 +64,10 @@ def agents_alone(model: TeamModel, automata, *, budget, formulas: list[ast.Formu
 
     Each agent is searched alone in its abstraction with its neighbours anywhere they can ever be
     (:class:`_AgentAlone`, ``Post_i`` united over those cells: a superset of every joint run's moves). When one has no
-    lasso satisfying its formula, no joint lasso exists: the outcome is a proof of infeasibility. Each search gets
-    at most :data:`_EXPLAIN_STATES` states and an equal share of a quarter of the time left; an undecided agent
-    proves nothing.
+    lasso satisfying its formula, no joint lasso exists: the outcome is a proof of infeasibility. The searches have
+    a budget of their own (not the caller's ``max_states``): :data:`_ALONE_STATES` states each and an equal share of
+    :data:`_ALONE_SECONDS` seconds (at most a quarter of the time left); an undecided agent proves nothing, and so
+    do reachable sets that have not converged.
 
     Parameters
     ----------
@@ -86,25 +89,30 @@ def agents_alone(model: TeamModel, automata, *, budget, formulas: list[ast.Formu
     from ..wts.search import search_accepting_run
     from .synthesis import SynthesisOutcome
 
-    places = [agent[-1] for agent in _ever_reachable(model, budget)]
+    reach = _ever_reachable(model, budget)
+    method = "agents alone (step 1, over-approximated)"
+    if any(len(agent) < 2 or agent[-1] != agent[-2] for agent in reach):  # not a fixpoint: no proof from it
+        return SynthesisOutcome(None, method, stats={"alone": [None] * len(formulas)})
+    places = [agent[-1] for agent in reach]
     verdicts: list[bool | None] = []
+    states = 0
     for i, phi in enumerate(formulas):
-        seconds = budget.seconds_part(0.25 / len(formulas))
+        seconds = budget.seconds_part(0.25 / len(formulas), at_most=_ALONE_SECONDS / len(formulas))
         if seconds is not None and seconds <= 0:
             verdicts.append(None)
             continue
         try:
             result = search_accepting_run(_AgentAlone(model, i, places), phi, durations=[model.dt],
-                                          max_states=_EXPLAIN_STATES, timeout=seconds)  # fmt: skip
-            budget.count_states(result.stats.get("product_states", 0))
+                                          max_states=_ALONE_STATES, timeout=seconds)  # fmt: skip
+            states += result.stats.get("product_states", 0)
             verdicts.append(result.run is not None)
         except SearchBudgetExceeded as exc:
-            budget.count_states(exc.stats.get("product_states", 0))
+            states += exc.stats.get("product_states", 0)
             verdicts.append(None)
         if verdicts[-1] is False:
             break
-    return SynthesisOutcome(None, "agents alone (step 1, over-approximated)", proven_infeasible=False in verdicts,
-                            stats={"alone": verdicts})  # fmt: skip
+    return SynthesisOutcome(None, method, proven_infeasible=False in verdicts,
+                            stats={"alone": verdicts, "alone_states": states})  # fmt: skip
 
 
 def _positive_atoms(phi: ast.Formula) -> list[str]:
@@ -188,6 +196,8 @@ def explain_infeasible(problem: Problem, *, timeout: float | None = None, proof:
                 automaton = FormulaAutomaton(a.formula, scale=scale)
                 alone = bool(plan_agent(model, i, automaton, horizon=problem.horizon, reach=steps,
                                         budget=Budget(_EXPLAIN_STATES, left)))  # fmt: skip
+            elif any(len(agent) < 2 or agent[-1] != agent[-2] for agent in steps):  # not a fixpoint: no proof
+                alone = None
             else:
                 places = [agent[-1] for agent in steps]
                 alone = search_accepting_run(_AgentAlone(model, i, places), a.formula,

@@ -164,6 +164,8 @@ def replan_until_verified(plan, model: TeamModel, *, search: Callable[[TeamModel
         if current.verified:
             current.stats["replans"] = attempts
             current.stats["first_plan_failures"] = list(plan.verification)
+            if "flow_attempt" in plan.stats:
+                current.stats["flow_attempt"] = plan.stats["flow_attempt"]
             return current
     plan.stats["replans"] = attempts
     return plan
@@ -236,7 +238,8 @@ def replan_with_flow(plan, problem, *, solve: Callable, timeout: float | None, f
     if flow.status == "solved" and flow.verified:
         flow.stats["transitions_fallback"] = {
             "from": "paper", "to": "flow", "overshooting": {name: format_fraction(v) for name, v in over.items()},
-            "first_plan_failures": list(plan.verification), "first_plan_seconds": round(first_seconds, 6)}  # fmt: skip
+            "first_plan_failures": list(plan.verification), "first_plan_seconds": round(first_seconds, 6),
+            "first_plan_states": plan.stats.get("product_states")}  # fmt: skip
         flow.stats.setdefault("stage_seconds", {})["paper transitions"] = round(first_seconds, 6)
         return flow
     plan.stats["flow_attempt"] = {"status": flow.status, "verified": flow.verified, "seconds": seconds}

@@ -646,6 +646,11 @@ def search_accepting_run(
                         f"successors(state), got {type(system).__name__} {system!r}"[:300])  # fmt: skip
     elif durations is None:
         raise ValueError("an implicit transition system needs durations=... (every duration it can use)")
+    else:  # read as everywhere else (a float through its shortest decimal), so that the tick scale is exact
+        try:
+            durations = [to_fraction(d, what=f"durations[{k}]") for k, d in enumerate(durations)]
+        except TimeValueError as exc:
+            raise WTSError(str(exc)) from None
     if method == "dense" and (wts is None or horizon is not None):
         raise ValueError("method='dense' needs an explicit WTS and horizon=None (lassos)")
     check_budget(max_states, timeout)
