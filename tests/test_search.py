@@ -198,13 +198,16 @@ def test_a_finite_run_shorter_than_a_weak_formula_warns():
 
 
 class _Blink:
-    """An implicit system: 0 -> 1 -> 0 ..., ``on`` in 1."""
+    """An implicit system: 0 -> 1 -> 0 ..., ``on`` in 1, each step taking ``duration`` (in whatever format)."""
+
+    def __init__(self, duration=Fraction(1)) -> None:
+        self.duration = duration
 
     def initial_states(self):
         return [0]
 
     def successors(self, state):
-        return [(1 - state, Fraction(1), None)]
+        return [(1 - state, self.duration, None)]
 
     def label(self, state):
         return frozenset({"on"}) if state else frozenset()
@@ -430,35 +433,13 @@ def test_packages_offer_their_main_names():
 @pytest.mark.parametrize("duration", [0.5, "0.5", "1/2", Fraction(1, 2)])
 def test_an_implicit_system_may_return_durations_in_any_time_format(duration):
     """Floats (read through their shortest decimal), decimal and ratio strings, Fractions: as everywhere else."""
-
-    class Blink:
-        def initial_states(self):
-            return (0,)
-
-        def label(self, state):
-            return frozenset({"on"}) if state else frozenset()
-
-        def successors(self, state):
-            return [(1 - state, duration, None)]
-
-    run = find_accepting_run(Blink(), parse_mitl("G F[0,0.5] on"), durations=[Fraction(1, 2)])
+    run = find_accepting_run(_Blink(duration), parse_mitl("G F[0,0.5] on"), durations=[Fraction(1, 2)])
     assert run is not None and run.cost == 1 and run.times[1] == Fraction(1, 2)
 
 
 @pytest.mark.parametrize("duration", [0.1, "0.1", 1 / 3])
 def test_float_durations_of_an_implicit_system_give_an_exact_tick_scale(duration):
     """``durations=`` is read like every time (0.1 means 1/10), so the scale fits the durations returned."""
-
-    class Blink:
-        def initial_states(self):
-            return (0,)
-
-        def label(self, state):
-            return frozenset({"on"}) if state else frozenset()
-
-        def successors(self, state):
-            return [(1 - state, duration, None)]
-
-    run = find_accepting_run(Blink(), parse_mitl("G F on"), durations=[duration])
+    run = find_accepting_run(_Blink(duration), parse_mitl("G F on"), durations=[duration])
     step = Fraction(str(duration)) if not isinstance(duration, str) else Fraction(duration)
     assert run is not None and run.cost == 2 * step
