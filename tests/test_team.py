@@ -618,6 +618,7 @@ def test_cli_solve_infeasible_and_bad_scenario(tmp_path, capsys):
     bad = tmp_path / "infeasible.yaml"
     bad.write_text(yaml.safe_dump(data), encoding="utf-8")
     assert main(["solve", str(bad)]) == 1
+    assert "(nothing written: --out DIR writes plan.json and trajectories.csv)" in capsys.readouterr().err
     data["edges"] = [["r1", "nobody"]]
     bad.write_text(yaml.safe_dump(data), encoding="utf-8")
     assert main(["solve", str(bad)]) == 2

@@ -215,6 +215,8 @@ def _solve(scenario, args) -> int:
         except ScenarioError as exc:  # the problem cannot be planned so (strategy milp's scope): name the file
             raise ScenarioError(f"{scenario.source}: {exc}") from None
     print(plan.summary())
+    if not args.out:
+        print("(nothing written: --out DIR writes plan.json and trajectories.csv)", file=sys.stderr)
     if args.out:
         figures = getattr(args, "figures", False)
         for path in _write_outputs(plan, args.out, figures=figures, title=scenario.name):
