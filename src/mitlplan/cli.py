@@ -200,8 +200,6 @@ def _solve(scenario, args) -> int:
     with search_progress(f"building {scenario.name}", quiet=args.quiet) as progress:
         problem = scenario.problem(progress=progress)
     options = scenario.synthesis_options()
-    if transitions is not None:  # chosen on the command line: strategy auto keeps them
-        options["transitions_fallback"] = False
     for key in ("strategy", "max_states", "timeout", "realisation"):
         value = getattr(args, key, None)
         if key in ("max_states", "timeout"):
@@ -217,7 +215,7 @@ def _solve(scenario, args) -> int:
     print(plan.summary())
     if not args.out:
         print("(nothing written: --out DIR writes plan.json and trajectories.csv)", file=sys.stderr)
-    if args.out:
+    else:
         figures = getattr(args, "figures", False)
         for path in _write_outputs(plan, args.out, figures=figures, title=scenario.name):
             print(f"wrote {path}")

@@ -69,6 +69,11 @@ class BallQueries:
         if c.shape != (self.dim,) or not np.isfinite(c).all():
             raise _geometry_error(f"cells_in_ball: centre must be a finite point with {self.dim} coordinates, got "
                                   f"{centre!r}")  # fmt: skip
+        return self._cells_in_ball(c, r)
+
+    def _cells_in_ball(self, centre: Sequence[float], r: float) -> frozenset[int]:
+        """:meth:`cells_in_ball` without the argument checks (the library's own queries: finite points)."""
+        c = np.asarray(centre, dtype=float)
         if self.dim == 2 and r > 0:
             return self._cells_in_disk(float(c[0]), float(c[1]), r)
         if r <= 0:
@@ -180,7 +185,7 @@ class BallQueries:
         """
         pts = np.asarray(centres, dtype=float).reshape(-1, self.dim)
         if self.dim != 2 or float(radius) <= 0 or len(pts) <= 1:
-            return frozenset().union(*(self.cells_in_ball(p, radius) for p in pts))
+            return frozenset().union(*(self._cells_in_ball(p, radius) for p in pts))
         (x0, y0), (hx, hy), (nx_, ny_) = self.lo, self.h, self.shape
         full = float(radius)  # the window from the radius before the margin, as in _cells_in_disk
         i0 = max(math.floor((pts[:, 0].min() - full - x0) / hx), 0)
@@ -221,7 +226,7 @@ class BallQueries:
         pts = np.asarray(centres, dtype=float).reshape(-1, self.dim)
         full = float(radius)
         if self.dim != 2 or full <= 0 or len(pts) <= 1:
-            return [self.cells_in_ball(p, radius) for p in pts]
+            return [self._cells_in_ball(p, radius) for p in pts]
         (x0, y0), (hx, hy), (nx_, ny_) = self.lo, self.h, self.shape
         r = full - self.ball_margin
         out: list = [None] * len(pts)

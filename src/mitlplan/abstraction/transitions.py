@@ -351,7 +351,7 @@ def post(decomposition: Decomposition, system: CoupledSystem, agent: Hashable, c
     [0, 1]
     """
     c, r, _ = ball(decomposition, system, agent, cell, neighbour_cells, lam=lam, dt=dt, transitions=transitions)
-    return decomposition.cells_in_ball(c, r)
+    return decomposition._cells_in_ball(c, r)
 
 
 @dataclass(frozen=True)
@@ -508,7 +508,7 @@ class AgentAbstraction:
         else:
 
             def _post(cell: int, nb: tuple[int, ...]) -> frozenset[int]:
-                return dec.cells_in_ball(a * xg[cell] + b * xg[list(nb)].sum(axis=0), r)
+                return dec._cells_in_ball(a * xg[cell] + b * xg[list(nb)].sum(axis=0), r)
 
         def _trans(cell: int, nb: tuple[int, ...], target: int) -> CellTransition:
             xi = xg[cell]

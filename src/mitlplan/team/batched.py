@@ -229,21 +229,14 @@ class _Moves:
     def of(self, i: int, k: int, key: tuple) -> tuple[list, list, list]:
         """Targets, next configurations and their cost-to-go (moves that cannot finish left out)."""
         found = self.cache.get((i, k, key))
-        if found is None:  # agent_moves, with the targets and configurations interned as they come
-            ids, model, h = self.ids, self.model, self.heuristics[i]
-            successors, config = ids.automata[i].successors, ids.configs[i][key[-1]]
-            cells = ids.cells
-            targets, nexts, values = [], [], []
-            for target in sorted(model.post(i, cells[key[0]], tuple(cells[c] for c in key[1:-1]))):
-                target_id = None
-                for nxt in successors(config, self.delay, model.label(i, target)):
-                    value = h(((target, k + 1), nxt))
-                    if value < _INF:
-                        if target_id is None:
-                            target_id = ids.cell(target)
-                        targets.append(target_id)
-                        nexts.append(ids.config(i, nxt))
-                        values.append(int(value))
+        if found is None:
+            ids = self.ids
+            specs = tuple(ids.cells[c] for c in key[1:-1])
+            moves = agent_moves(self.model, ids.automata[i], self.heuristics[i], i, ids.cells[key[0]], specs,
+                                ids.configs[i][key[-1]], k, self.delay)  # fmt: skip
+            targets = [ids.cell(t) for t, _q, _v in moves]
+            nexts = [ids.config(i, q) for _t, q, _v in moves]
+            values = [int(v) for _t, _q, v in moves]
             if len(ids.cells) > self.max_cells or len(ids.configs[i]) > 1 << _CONFIG_BITS:
                 raise Declined(f"more than {self.max_cells} cells or 2**{_CONFIG_BITS} configurations")
             found = self.cache[(i, k, key)] = (targets, nexts, values)

@@ -58,6 +58,28 @@ def _ever_reachable(model: TeamModel, budget=None, max_steps: int = 10_000) -> l
     return reach
 
 
+def _fixpoint(reach: list[list[frozenset]]) -> list[frozenset] | None:
+    """Per agent, the cells it can ever reach, from :func:`_ever_reachable`; None when the sets had not stopped
+    growing (then they prove nothing)."""
+    if any(len(agent) < 2 or agent[-1] != agent[-2] for agent in reach):
+        return None
+    return [agent[-1] for agent in reach]
+
+
+def _lasso_alone(model: TeamModel, i: int, places: list[frozenset], phi: ast.Formula, *, max_states: int,
+                 timeout: float | None) -> tuple[bool | None, int]:  # fmt: skip
+    """``(verdict, product states)``: whether agent ``i`` has a lasso satisfying ``phi`` with its neighbours
+    anywhere in ``places`` (None: undecided within the budget)."""
+    from ..wts.search import search_accepting_run
+
+    try:
+        result = search_accepting_run(_AgentAlone(model, i, places), phi, durations=[model.dt],
+                                      max_states=max_states, timeout=timeout)  # fmt: skip
+    except SearchBudgetExceeded as exc:
+        return None, exc.stats.get("product_states", 0)
+    return result.run is not None, result.stats.get("product_states", 0)
+
+
 def agents_alone(model: TeamModel, automata, *, budget, formulas: list[ast.Formula]):
     """Lassos: the agents that have no lasso even alone (the paper's step 1, over-approximated), before the joint
     lasso search.
@@ -76,7 +98,7 @@ def agents_alone(model: TeamModel, automata, *, budget, formulas: list[ast.Formu
     automata : list
         Unused (the stage interface of :func:`~mitlplan.team.synthesis.synthesize_team`).
     budget : Budget
-        The caller's budget; the searches' states are counted in it.
+        The caller's budget, for its time (its states are not charged).
     formulas : list of Formula
         One per agent.
 
@@ -86,30 +108,21 @@ def agents_alone(model: TeamModel, automata, *, budget, formulas: list[ast.Formu
         No run; ``proven_infeasible`` and ``stats["alone"]`` (per agent: ``True``, ``False`` or ``None`` for
         undecided).
     """
-    from ..wts.search import search_accepting_run
     from .synthesis import SynthesisOutcome
 
-    reach = _ever_reachable(model, budget)
     method = "agents alone (step 1, over-approximated)"
-    if any(len(agent) < 2 or agent[-1] != agent[-2] for agent in reach):  # not a fixpoint: no proof from it
+    places = _fixpoint(_ever_reachable(model, budget))
+    if places is None:
         return SynthesisOutcome(None, method, stats={"alone": [None] * len(formulas)})
-    places = [agent[-1] for agent in reach]
     verdicts: list[bool | None] = []
     states = 0
     for i, phi in enumerate(formulas):
         seconds = budget.seconds_part(0.25 / len(formulas), at_most=_ALONE_SECONDS / len(formulas))
-        if seconds is not None and seconds <= 0:
-            verdicts.append(None)
-            continue
-        try:
-            result = search_accepting_run(_AgentAlone(model, i, places), phi, durations=[model.dt],
-                                          max_states=_ALONE_STATES, timeout=seconds)  # fmt: skip
-            states += result.stats.get("product_states", 0)
-            verdicts.append(result.run is not None)
-        except SearchBudgetExceeded as exc:
-            states += exc.stats.get("product_states", 0)
-            verdicts.append(None)
-        if verdicts[-1] is False:
+        verdict, used = (None, 0) if seconds is not None and seconds <= 0 else _lasso_alone(
+            model, i, places, phi, max_states=_ALONE_STATES, timeout=seconds)  # fmt: skip
+        verdicts.append(verdict)
+        states += used
+        if verdict is False:
             break
     return SynthesisOutcome(None, method, proven_infeasible=False in verdicts,
                             stats={"alone": verdicts, "alone_states": states})  # fmt: skip
@@ -149,7 +162,7 @@ def explain_infeasible(problem: Problem, *, timeout: float | None = None, proof:
         A first line ``infeasible: ...``, then one line per finding.
     """
     from ..automata.alternating import FormulaAutomaton
-    from ..wts.search import Budget, search_accepting_run, tick_scale
+    from ..wts.search import Budget, tick_scale
     from .synthesis import plan_agent
 
     finite = problem.horizon is not None
@@ -185,6 +198,7 @@ def explain_infeasible(problem: Problem, *, timeout: float | None = None, proof:
             lines.append(f"agent {name}: has no possible cell at {at}: {why}; so no joint run has "
                          f"{problem.horizon} steps")  # fmt: skip
     out_of_time = []
+    places = None if finite else _fixpoint(steps)
     for i, a in enumerate(problem.agents):
         left = clock.seconds_left()
         left = None if left is None else left / (len(problem.agents) - i)  # an equal share of the time left
@@ -196,13 +210,10 @@ def explain_infeasible(problem: Problem, *, timeout: float | None = None, proof:
                 automaton = FormulaAutomaton(a.formula, scale=scale)
                 alone = bool(plan_agent(model, i, automaton, horizon=problem.horizon, reach=steps,
                                         budget=Budget(_EXPLAIN_STATES, left)))  # fmt: skip
-            elif any(len(agent) < 2 or agent[-1] != agent[-2] for agent in steps):  # not a fixpoint: no proof
+            elif places is None:  # the reachable sets had not converged: no proof
                 alone = None
             else:
-                places = [agent[-1] for agent in steps]
-                alone = search_accepting_run(_AgentAlone(model, i, places), a.formula,
-                                             durations=[model.dt], max_states=_EXPLAIN_STATES,
-                                             timeout=left).run is not None  # fmt: skip
+                alone = _lasso_alone(model, i, places, a.formula, max_states=_EXPLAIN_STATES, timeout=left)[0]
         except SearchBudgetExceeded:
             alone = None
         if alone == "unchecked":

@@ -84,7 +84,7 @@ class PostGeometry:
         """The cells whose centres differ from ``cell``'s by at most ``sides`` grid box sides on every axis."""
         here = self.centre(cell)
         reach = sides * self.side + 1e-9
-        near = self.decomposition.cells_in_ball(here, reach * math.sqrt(len(here)) + self.side)
+        near = self.decomposition._cells_in_ball(here, reach * math.sqrt(len(here)) + self.side)
         return frozenset(c for c in near if all(abs(x - y) <= reach for x, y in zip(self.centre(c), here, strict=True)))
 
 

@@ -446,10 +446,10 @@ class Problem:
         def over_post(i: int, cell: int, specs: tuple) -> frozenset:
             centres, radius = disks([cell], specs)
             if len(centres[0]) == 1:
-                return dec.cells_in_ball(centres[0, 0], radius)
+                return dec._cells_in_ball(centres[0, 0], radius)
             if dec.dim == 2:
                 return dec.cells_in_disks(centres[0], radius)
-            return frozenset().union(*(dec.cells_in_ball(c, radius) for c in centres[0]))
+            return frozenset().union(*(dec._cells_in_ball(c, radius) for c in centres[0]))
 
         def nowhere(specs: tuple) -> bool:  # a neighbour with no possible cell: no configuration, an empty union
             return any(isinstance(s, frozenset) and not s for s in specs)
@@ -629,9 +629,11 @@ def synthesize(
         return TeamPlan("budget_exhausted", "none", problem, stats=stats, message=str(exc))
     stats = dict(outcome.stats)
     stats["stage_seconds"] = {**seconds, **stats.get("stage_seconds", {})}
+    def seconds_left() -> float | None:
+        return None if timeout is None else max(0.0, timeout - (time.perf_counter() - t0))
+
     if outcome.run is None:
-        left = None if timeout is None else max(0.0, timeout - (time.perf_counter() - t0))
-        message = explain_infeasible(problem, timeout=left, proof=outcome.method)
+        message = explain_infeasible(problem, timeout=seconds_left(), proof=outcome.method)
         return TeamPlan("infeasible", outcome.method, problem, stats=stats, message=message)
 
     def verify(found):
@@ -651,7 +653,6 @@ def synthesize(
                                max_combinations=max_combinations, progress=progress)  # fmt: skip
 
     first = time.perf_counter() - t0
-    left = None if timeout is None else max(0.0, timeout - first)
     if strategy == "auto" and transitions_fallback and problem.mode == "practical":  # overshoot: try the flow's
 
         def solve(flow_problem, seconds):
@@ -659,11 +660,11 @@ def synthesize(
                               runs_per_agent=runs_per_agent, max_combinations=max_combinations,
                               simulate_method=simulate_method, realisation=realisation, progress=progress)  # fmt: skip
 
-        flow = replan_with_flow(plan, problem, solve=solve, timeout=left, first_seconds=first)
+        flow = replan_with_flow(plan, problem, solve=solve, timeout=seconds_left(), first_seconds=first)
         if flow is not None:
             return flow
-        left = None if timeout is None else max(0.0, timeout - (time.perf_counter() - t0))
-    return replan_until_verified(plan, model, search=search, verify=verify, timeout=left, first_seconds=first)
+    return replan_until_verified(plan, model, search=search, verify=verify, timeout=seconds_left(),
+                                 first_seconds=first)
 
 
 def verify_run(problem: Problem, run: JointRun, *, method: str = "given", stats: dict | None = None, model=None,

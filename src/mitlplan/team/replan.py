@@ -34,6 +34,12 @@ _REPLAN_SECONDS = 10.0  # re-plans stop after max(this, 3 x the first search's s
 _FLOW_SECONDS = 30.0  # the plan with the flow's transitions: at most max(this, 3 x the first plan's seconds)
 
 
+def _limit(floor: float, first_seconds: float, timeout: float | None) -> float:
+    """Seconds for the searches after a failed step 5: ``max(floor, 3 x`` the first search's), within ``timeout``."""
+    limit = max(floor, 3 * first_seconds)
+    return limit if timeout is None else min(limit, timeout)
+
+
 def failed_transitions(model: TeamModel, cells: tuple, simulation) -> frozenset[tuple]:
     """``(agent, cell, neighbour cells, target)`` of every step of ``simulation`` (of the joint cells ``cells``, one
     step per consecutive pair) where an agent needs ``|v| > v_max`` or leaves the workspace.
@@ -138,8 +144,7 @@ def replan_until_verified(plan, model: TeamModel, *, search: Callable[[TeamModel
         The verified re-plan, or ``plan`` itself; ``stats["replans"]`` lists each attempt.
     """
     t0 = time.perf_counter()
-    limit = max(_REPLAN_SECONDS, 3 * first_seconds)
-    limit = limit if timeout is None else min(limit, timeout)
+    limit = _limit(_REPLAN_SECONDS, first_seconds, timeout)
     attempts: list[dict] = []
     forbidden: frozenset = frozenset()
     current = plan
@@ -227,8 +232,7 @@ def replan_with_flow(plan, problem, *, solve: Callable, timeout: float | None, f
     TeamPlan or None
         The verified flow plan.
     """
-    limit = max(_FLOW_SECONDS, 3 * first_seconds)
-    limit = limit if timeout is None else min(limit, timeout)
+    limit = _limit(_FLOW_SECONDS, first_seconds, timeout)
     over = overshooting_agents(problem)
     if limit <= 0 or not over:
         return None

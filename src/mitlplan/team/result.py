@@ -18,6 +18,7 @@ from ..exact import format_fraction
 from ..logic import ast
 from ..logic.semantics import holds
 from ..logic.words import TimedWord
+from .replan import overshooting_agents
 from .synthesis import JointRun
 
 if TYPE_CHECKING:
@@ -332,8 +333,6 @@ class TeamPlan:
 
 def _transitions_notes(plan: TeamPlan) -> list[str]:
     """Summary lines on the paper's overshooting transitions: the flow plan that replaced a failed one, or a hint."""
-    from .replan import overshooting_agents
-
     st = plan.stats or {}
     fallback = st.get("transitions_fallback")
     if fallback:
@@ -346,7 +345,7 @@ def _transitions_notes(plan: TeamPlan) -> list[str]:
     tried = st.get("flow_attempt")
     flow = "" if tried is None else f"; planned with transitions 'flow' too: {tried['status']}, not verified"
     agents = ", ".join(f"{name} {format_fraction(value)}" for name, value in over.items())
-    limit = plan.problem.dt / max(over.values())  # dt / N_i of the largest degree: 1 / N_i
+    limit = plan.problem.dt / max(over.values())  # dt / (N_i dt) for the largest N_i
     return [f"hint: the paper's transitions overshoot where N_i dt > 1 ({agents}; docs/paper-notes.md 6b): try "
             f"abstraction.transitions: flow, or dt <= {format_fraction(limit)}{flow}"]
 
