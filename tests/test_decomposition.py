@@ -197,6 +197,18 @@ def test_cells_in_disks_each_equals_cells_in_ball_per_centre(dmax):
         assert dec.cells_in_disks_each(centres, r) == [dec.cells_in_ball(c, r) for c in centres]
 
 
+@pytest.mark.parametrize("dmax", [1.0, 0.45])
+def test_cells_in_disks_pairs_list_each_centres_cells_in_order(dmax):
+    """The (centre, cell) pairs, sorted by centre then cell, list exactly each centre's single query."""
+    dec = decompose([(-10, 10), (-10, 10)], REGIONS, dmax=dmax)
+    rng = np.random.default_rng(7)
+    for count, r in ((1, 0.3), (50, 0.7), (80, 2.5), (40, 9.0), (20, 30.0), (30, 1e-12)):
+        centres = rng.uniform(-11, 11, (count, 2))
+        owner, cells = dec.cells_in_disks_pairs(centres, r)
+        assert list(zip(owner.tolist(), cells.tolist(), strict=True)) == [
+            (m, c) for m, p in enumerate(centres) for c in sorted(dec.cells_in_ball(p, r))]
+
+
 def test_cells_in_disks_each_at_floating_point_ties():
     """Centres on half-integer points and radii a margin away from grid distances: per-centre sets decide ties as
     the single query does (on a plain grid and on one with cut pieces)."""

@@ -425,6 +425,60 @@ def test_batched_search_with_tables_that_grow(case):
     _check_optimal(model, formulas, horizon, outcome, expected)
 
 
+def _batched_with_and_without_tables(model, automata, horizon):
+    """The batched search's run, cost and counts with the agents' moves from the cost-to-go tables (a batch of keys
+    at a time) and key by key from ``agent_moves``."""
+    from mitlplan.team.batched import batched_search
+    from mitlplan.team.centralized import _cost_to_go_and_tables
+    from mitlplan.team.synthesis import reachable_cells
+    from mitlplan.wts.search import Budget
+
+    reach = reachable_cells(model, horizon)
+    pairs = [_cost_to_go_and_tables(model, i, aut, horizon=horizon, reach=reach, budget=Budget(None, None))
+             for i, aut in enumerate(automata)]  # fmt: skip
+    out = []
+    for tables in ([t for _h, t in pairs], None):
+        budget, stats = Budget(None, None), {}
+        cells = batched_search(model, automata, [h for h, _t in pairs], horizon=horizon, delay=1, budget=budget,
+                               reach=reach, stats=stats, tables=tables)  # fmt: skip
+        out.append((cells, stats.get("cost"), budget.states, budget.edges, stats["batches"]))
+    return [t is not None for _h, t in pairs], out
+
+
+@settings(max_examples=60, deadline=None)
+@given(line_problems())
+def test_batched_moves_from_the_tables_equal_the_moves_key_by_key(case):
+    """The agents' moves computed a batch of keys at a time from the cost-to-go tables are the moves of
+    ``agent_moves``, in the same order: the same run, cost, nodes, edges and batches."""
+    from mitlplan.automata.alternating import FormulaAutomaton
+
+    model, formulas, horizon = case
+    automata = [FormulaAutomaton(phi, scale=1) for phi in formulas]
+    has_tables, (with_tables, key_by_key) = _batched_with_and_without_tables(model, automata, horizon)
+    assert all(has_tables)
+    assert with_tables == key_by_key
+
+
+def test_batched_moves_from_the_tables_on_a_scenario():
+    """On a grid scenario (three agents on a star, ``Post`` from the batched disk query ``TeamModel.post_rows``) the
+    moves from the tables give the search the key-by-key moves give it."""
+    from mitlplan.automata.alternating import FormulaAutomaton
+    from mitlplan.wts.search import tick_scale
+
+    data = copy.deepcopy(STAR2)
+    data["agents"].append({"name": "a2", "start": [8.5, 12.5], "services": ["goal2"], "formula": "F[0,1.6] goal2"})
+    data["regions"].append({"name": "goal2", "box": [[4, 6], [14, 16]], "services": ["goal2"]})
+    data["edges"].append(["a0", "a2"])
+    problem = parse_scenario(data).problem()
+    model = problem.team_model()
+    assert model.post_rows is not None
+    formulas = [a.formula for a in problem.agents]
+    automata = [FormulaAutomaton(phi, scale=tick_scale(formulas, [model.dt])) for phi in formulas]
+    has_tables, (with_tables, key_by_key) = _batched_with_and_without_tables(model, automata, problem.horizon)
+    assert all(has_tables) and with_tables[0] is not None
+    assert with_tables == key_by_key
+
+
 @settings(max_examples=60, deadline=None)
 @given(line_problems())
 def test_cost_to_go_tables_equal_the_recursion(case):
@@ -660,6 +714,14 @@ def test_reachable_cells_computed_at_once_equal_the_union_of_single_posts(transi
                 cells = sorted(batched[i][k])
                 specs = tuple(batched[j][k] for j in model.neighbors[i])
                 assert model.post_each(i, cells, specs) == [model.post(i, c, specs) for c in cells]
+        # post_rows (the batched search's query for many exact neighbour configurations) lists the single posts
+        assert model.post_rows is not None
+        for i in range(model.n_agents):
+            rows = [(c, *nb) for c in sorted(batched[i][2]) for nb in itertools.product(
+                *(sorted(batched[j][2])[:4] for j in model.neighbors[i]))][:300]  # fmt: skip
+            owner, targets = model.post_rows(i, [r[0] for r in rows], [r[1:] for r in rows])
+            assert list(zip(owner.tolist(), targets.tolist(), strict=True)) == [
+                (m, t) for m, r in enumerate(rows) for t in sorted(model.post(i, r[0], r[1:]))]
 
 
 def test_hub_example_is_verified_by_the_law_with_flow_transitions_only():

@@ -198,11 +198,10 @@ class BallQueries:
         return self._disks_union(pts, r, i0, i1, j0, j1)
 
     def cells_in_disks_each(self, centres: np.ndarray, radius: float) -> list[frozenset[int]]:
-        """:meth:`cells_in_ball` for each of many centres with one radius (2-D), the large disks computed together.
+        """:meth:`cells_in_ball` for each of many centres with one radius (2-D), computed together.
 
-        Each centre takes the path :meth:`cells_in_ball` takes for it; the disks whose window has more than 256 grid
-        boxes (the vectorised path of a single query) share one array computation with the same arithmetic per box
-        and centre, so every set equals the single query's.
+        Each centre takes the path :meth:`cells_in_ball` takes for it, with the same arithmetic per box and centre,
+        so every set equals the single query's (:meth:`cells_in_disks_pairs`).
 
         Parameters
         ----------
@@ -224,62 +223,107 @@ class BallQueries:
         [[0], [7]]
         """
         pts = np.asarray(centres, dtype=float).reshape(-1, self.dim)
-        full = float(radius)
-        if self.dim != 2 or full <= 0 or len(pts) <= 1:
+        if self.dim != 2 or float(radius) <= 0 or len(pts) <= 1:
             return [self._cells_in_ball(p, radius) for p in pts]
+        owner, cells = self.cells_in_disks_pairs(pts, radius)
+        bounds = np.searchsorted(owner, np.arange(len(pts) + 1)).tolist()
+        cells = cells.tolist()
+        return [frozenset(cells[bounds[m] : bounds[m + 1]]) for m in range(len(pts))]
+
+    def cells_in_disks_pairs(self, centres: np.ndarray, radius: float) -> tuple[np.ndarray, np.ndarray]:
+        """:meth:`cells_in_ball` of many centres with one radius, as ``(centre index, cell)`` pairs (2-D).
+
+        The disks whose window has at most 256 grid boxes take the box test of the single query's loop, the
+        larger ones its vectorised test, each over its own window of boxes and in one array computation for all
+        centres; whole-grid windows, and ``radius <= 0``, go one at a time. The cells of a centre are those of
+        its single query.
+
+        Parameters
+        ----------
+        centres : array of shape (m, 2)
+            The disks' centres.
+        radius : float
+            Their common radius.
+
+        Returns
+        -------
+        (ndarray, ndarray)
+            The centre index and the cell of every pair, sorted by centre, then cell.
+
+        Examples
+        --------
+        >>> from mitlplan.abstraction import decompose
+        >>> dec = decompose([(0, 4), (0, 2)], cell_size=1)
+        >>> [a.tolist() for a in dec.cells_in_disks_pairs(np.array([[1.0, 0.5], [3.5, 1.5]]), 0.4)]
+        [[0, 0, 1], [0, 2, 7]]
+        """
+        pts = np.asarray(centres, dtype=float).reshape(-1, self.dim)
+        full = float(radius)
+        if self.dim != 2:
+            raise _geometry_error(f"cells_in_disks_pairs is for 2-D decompositions, this one has dimension {self.dim}")
         (x0, y0), (hx, hy), (nx_, ny_) = self.lo, self.h, self.shape
         r = full - self.ball_margin
-        out: list = [None] * len(pts)
-        groups: dict[bool, tuple[list, list]] = {True: ([], []), False: ([], [])}  # small windows?: centres, windows
-        for m, (cx, cy) in enumerate(pts.tolist()):  # the window and the path of _cells_in_disk, per centre
-            i0 = max(math.floor((cx - full - x0) / hx), 0)
-            i1 = min(math.floor((cx + full - x0) / hx), nx_ - 1)
-            j0 = max(math.floor((cy - full - y0) / hy), 0)
-            j1 = min(math.floor((cy + full - y0) / hy), ny_ - 1)
-            if r <= 0 or i1 < i0 or j1 < j0 or (i0 == 0 and j0 == 0 and i1 == nx_ - 1 and j1 == ny_ - 1):
-                out[m] = self._cells_in_disk(cx, cy, full)  # nothing, or the whole-grid test: one at a time
-            else:
-                small = (i1 - i0 + 1) * (j1 - j0 + 1) <= 256  # the box loop of _cells_in_disk, else its numpy path
-                groups[small][0].append(m)
-                groups[small][1].append((i0, i1, j0, j1))
-        for small, (members, windows) in groups.items():
-            if members:
-                found = self._disks_each(pts[members], r, np.array(windows, dtype=np.int64), corner=small)
-                for m, cells in zip(members, found, strict=True):
-                    out[m] = cells
-        return out
+        cx, cy = pts[:, 0], pts[:, 1]  # the window of _cells_in_disk per centre, with its arithmetic
+        i0 = np.maximum(np.floor((cx - full - x0) / hx), 0).astype(np.int64)
+        i1 = np.minimum(np.floor((cx + full - x0) / hx), nx_ - 1).astype(np.int64)
+        j0 = np.maximum(np.floor((cy - full - y0) / hy), 0).astype(np.int64)
+        j1 = np.minimum(np.floor((cy + full - y0) / hy), ny_ - 1).astype(np.int64)
+        single = (i1 < i0) | (j1 < j0) | ((i0 == 0) & (j0 == 0) & (i1 == nx_ - 1) & (j1 == ny_ - 1))
+        if r <= 0:
+            single[:] = True
+        small = (i1 - i0 + 1) * (j1 - j0 + 1) <= 256  # the box loop of _cells_in_disk, else its numpy path
+        windows = np.stack([i0, i1, j0, j1], axis=1)
+        owners, cells = [], []
+        for m in np.flatnonzero(single).tolist():  # nothing, or the whole-grid test: one at a time
+            found = sorted(self._cells_in_disk(float(cx[m]), float(cy[m]), full))
+            owners.append(np.full(len(found), m, dtype=np.int64))
+            cells.append(np.asarray(found, dtype=np.int64))
+        for corner in (True, False):
+            members = np.flatnonzero(~single & (small == corner))
+            if len(members):
+                owner, found = self._disks_pairs(pts[members], r, windows[members], corner=corner)
+                owners.append(members[owner])
+                cells.append(found)
+        owner = np.concatenate(owners) if owners else np.zeros(0, dtype=np.int64)
+        cells = np.concatenate(cells) if cells else np.zeros(0, dtype=np.int64)
+        order = np.lexsort((cells, owner))
+        return owner[order], cells[order]
 
-    def _disks_each(self, pts: np.ndarray, r: float, windows: np.ndarray, *, corner: bool) -> list[frozenset[int]]:
-        """Per centre: the cells of its window ``(i0, i1, j0, j1)`` meeting its disk of radius ``r`` (margin taken),
-        with the box test and the piece test of :meth:`_disks_union` for a single centre, or (``corner``) of the box
-        loop of :meth:`_cells_in_disk`, which takes every piece of a box whose farthest corner is in the disk."""
+    def _disks_pairs(self, pts: np.ndarray, r: float, windows: np.ndarray, *, corner: bool):
+        """``(centre, cell)`` pairs: per centre the cells of its window ``(i0, i1, j0, j1)`` meeting its disk of
+        radius ``r`` (margin taken), with the box test and the piece test of :meth:`_disks_union` for a single
+        centre, or (``corner``) of the box loop of :meth:`_cells_in_disk`, which takes every piece of a box whose
+        farthest corner is in the disk. Each centre's boxes are its own window's (offsets from its corner)."""
         (x0, y0), (hx, hy), (_nx, ny_) = self.lo, self.h, self.shape
-        i0, i1, j0, j1 = windows.min(axis=0)[0], windows.max(axis=0)[1], windows.min(axis=0)[2], windows.max(axis=0)[3]
-        ii, jj = np.arange(i0, i1 + 1), np.arange(j0, j1 + 1)
-        bx, by = x0 + ii * hx, y0 + jj * hy
-        found: list[list[int]] = [[] for _ in range(len(pts))]  # cells of cut boxes, checked one by one
+        width = int((windows[:, 1] - windows[:, 0]).max()) + 1
+        height = int((windows[:, 3] - windows[:, 2]).max()) + 1
+        found: list[tuple[int, int]] = []  # cells of cut boxes, checked one by one
         pair_centres: list[np.ndarray] = []  # (centre, cell) pairs found in bulk
         pair_cells: list[np.ndarray] = []
         piece_mask = self._piece_mask()
-        chunk = max(1, (1 << 22) // (len(ii) * len(jj)))
+        chunk = max(1, (1 << 22) // (width * height))
         for k in range(0, len(pts), chunk):
             cx, cy = pts[k : k + chunk, 0], pts[k : k + chunk, 1]
             w = windows[k : k + chunk]
-            dx = _gap(bx[:, None], cx[None, :], hx)
-            dy = _gap(by[:, None], cy[None, :], hy)
-            near = dy[None, :, :] * dy[None, :, :] < (r * r - dx * dx)[:, None, :]  # (box i, box j, centre)
-            near &= ((ii[:, None] >= w[:, 0]) & (ii[:, None] <= w[:, 1]))[:, None, :]  # each centre's own window
-            near &= ((jj[:, None] >= w[:, 2]) & (jj[:, None] <= w[:, 3]))[None, :, :]
-            a, b, c = np.nonzero(near)
-            boxes = ii[a] * ny_ + jj[b]
+            ii = w[:, :1] + np.arange(width)[None, :]  # (centre, column of its window)
+            jj = w[:, 2:3] + np.arange(height)[None, :]
+            bx, by = x0 + ii * hx, y0 + jj * hy
+            dx = _gap(bx, cx[:, None], hx)
+            dy = _gap(by, cy[:, None], hy)
+            near = dy[:, None, :] * dy[:, None, :] < (r * r - dx * dx)[:, :, None]  # (centre, box i, box j)
+            near &= (ii <= w[:, 1:2])[:, :, None]
+            near &= (jj <= w[:, 3:4])[:, None, :]
+            c, a, b = np.nonzero(near)
+            bxs, bys = bx[c, a], by[c, b]
+            boxes = ii[c, a] * ny_ + jj[c, b]
             counts, starts = self.box_count[boxes], self.box_start[boxes]
             plain = (counts == 1) & ~piece_mask[np.minimum(starts, self.n_cells - 1)]
             pair_centres.append(c[plain] + k)
             pair_cells.append(starts[plain])
             cut = ~plain & (counts > 0)
             if corner:  # the farthest corner of the box inside the disk: every piece meets it
-                fx = np.maximum(cx[c] - bx[a], bx[a] + hx - cx[c])
-                fy = np.maximum(cy[c] - by[b], by[b] + hy - cy[c])
+                fx = np.maximum(cx[c] - bxs, bxs + hx - cx[c])
+                fy = np.maximum(cy[c] - bys, bys + hy - cy[c])
                 inside = cut & (fx * fx + fy * fy < r * r)
                 n = counts[inside]
                 pair_centres.append(np.repeat(c[inside] + k, n))
@@ -290,13 +334,13 @@ class BallQueries:
                 point = shapely.points(pts[centre])
                 for cid in range(st, st + n):
                     if cid not in self.pieces or bool(shapely.distance(self.pieces[cid], point) < r):
-                        found[centre].append(cid)
+                        found.append((centre, cid))
+        if found:
+            pair_centres.append(np.array([c for c, _ in found], dtype=np.int64))
+            pair_cells.append(np.array([cid for _, cid in found], dtype=np.int64))
         centres = np.concatenate(pair_centres) if pair_centres else np.zeros(0, dtype=np.int64)
         cells = np.concatenate(pair_cells) if pair_cells else np.zeros(0, dtype=np.int64)
-        order = np.argsort(centres, kind="stable")
-        bounds = np.searchsorted(centres[order], np.arange(len(pts) + 1))
-        cells = cells[order].tolist()
-        return [frozenset(cells[bounds[m] : bounds[m + 1]]).union(found[m]) for m in range(len(pts))]
+        return centres, cells.astype(np.int64)
 
     def _disks_union(self, pts: np.ndarray, r: float, i0: int, i1: int, j0: int, j1: int) -> frozenset[int]:
         """Cells of the box window ``[i0, i1] x [j0, j1]`` meeting a disk of radius ``r`` (margin already taken)

@@ -478,6 +478,7 @@ class AgentAbstraction:
     cache_size: int = 1 << 18
     transitions: str = "paper"
     _post: object = field(init=False, repr=False)
+    _post_many: object = field(init=False, repr=False)
     _trans: object = field(init=False, repr=False)
 
     def __post_init__(self) -> None:
@@ -505,10 +506,23 @@ class AgentAbstraction:
                     sx += xs[j]
                     sy += ys[j]
                 return disk(a * float(xs[cell]) + b * float(sx), a * float(ys[cell]) + b * float(sy), r)
+            def _post_many(cells: np.ndarray, nb: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+                # the centres with _post's arithmetic (the neighbours' coordinates summed in order from 0.0), then
+                # one batched disk query, which decides every disk as the single query does
+                sx, sy = np.zeros(len(cells)), np.zeros(len(cells))
+                for m in range(nb.shape[1]):
+                    sx += xs[nb[:, m]]
+                    sy += ys[nb[:, m]]
+                return dec.cells_in_disks_pairs(np.stack([a * xs[cells] + b * sx, a * ys[cells] + b * sy], axis=1), r)
         else:
 
             def _post(cell: int, nb: tuple[int, ...]) -> frozenset[int]:
                 return dec._cells_in_ball(a * xg[cell] + b * xg[list(nb)].sum(axis=0), r)
+
+            def _post_many(cells: np.ndarray, nb: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+                posts = [sorted(_post(c, tuple(row))) for c, row in zip(cells.tolist(), nb.tolist(), strict=True)]
+                owner = np.repeat(np.arange(len(posts)), [len(p) for p in posts])
+                return owner, np.fromiter((c for p in posts for c in p), dtype=np.int64, count=len(owner))
 
         def _trans(cell: int, nb: tuple[int, ...], target: int) -> CellTransition:
             xi = xg[cell]
@@ -526,6 +540,7 @@ class AgentAbstraction:
 
         _cached_post = lru_cache(maxsize=self.cache_size)(_post)
         object.__setattr__(self, "_post", _cached_post)
+        object.__setattr__(self, "_post_many", _post_many)
         object.__setattr__(self, "_trans", lru_cache(maxsize=self.cache_size)(_trans))
 
     @property
@@ -626,6 +641,35 @@ class AgentAbstraction:
         [0, 1]
         """
         return self._post(cell, neighbour_cells)
+
+    def post_pairs(self, cells, neighbour_rows) -> tuple[np.ndarray, np.ndarray]:
+        """:meth:`post_fast` of many ``(cell, neighbour cells)`` rows at once (one batched disk query in 2-D).
+
+        Parameters
+        ----------
+        cells : sequence of int
+            The agent's cells (not checked).
+        neighbour_rows : array-like of shape (len(cells), number of neighbours)
+            Per cell, the neighbours' cells in ``neighbors`` order (not checked).
+
+        Returns
+        -------
+        (ndarray, ndarray)
+            ``(row, target)`` for every target of every row's ``Post``, sorted by row, then target: the targets of
+            row ``m`` are exactly ``post_fast(cells[m], tuple(neighbour_rows[m]))``.
+
+        Examples
+        --------
+        >>> from mitlplan.abstraction import Region, decompose
+        >>> from mitlplan.dynamics import CoupledSystem
+        >>> dec = decompose([(0, 4), (0, 1)], cell_size=1)
+        >>> A = AgentAbstraction(dec, CoupledSystem(2, [(0, 1)], v_max=10), 0, lam=0.5, dt="0.1")
+        >>> [a.tolist() for a in A.post_pairs([0, 0], [[3], [0]])]
+        [[0, 0, 1], [0, 1, 0]]
+        """
+        cells = np.asarray(cells, dtype=np.int64).reshape(-1)
+        rows = np.asarray(neighbour_rows, dtype=np.int64).reshape(len(cells), len(self.neighbors))
+        return self._post_many(cells, rows)
 
     def transition(self, cell: int, neighbour_cells: Mapping[Hashable, int] | object, target: int) -> CellTransition:
         """The transition ``cell -> target`` with its landing point; :class:`TransitionError` if not in ``Post``.

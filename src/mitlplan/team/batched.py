@@ -216,50 +216,171 @@ def agent_moves(model, automaton, h, i: int, cell, specs: tuple, config, k: int,
     return out
 
 
-class _Moves:
-    """Each agent's moves per (step, own cell, neighbour cells, configuration), as flat arrays per batch."""
+class _Flat:
+    """Growing flat arrays of moves (targets, next configurations, cost-to-go); a key's moves are one slice."""
 
-    def __init__(self, model, heuristics, ids: _Interned, delay: int, max_cells: int) -> None:
+    def __init__(self) -> None:
+        self.size = 0
+        self.arrays = [np.zeros(1 << 10, dtype=np.int64) for _ in range(3)]
+
+    def extend(self, *parts) -> int:
+        """Append ``(targets, nexts, values)``; the start of the appended slice."""
+        start, n = self.size, len(parts[0])
+        if start + n > len(self.arrays[0]):
+            capacity = len(self.arrays[0])
+            while start + n > capacity:
+                capacity *= 2
+            grown = [np.zeros(capacity, dtype=np.int64) for _ in range(3)]
+            for old, new in zip(self.arrays, grown, strict=True):
+                new[:start] = old[:start]
+            self.arrays = grown
+        for array, part in zip(self.arrays, parts, strict=True):
+            array[start : start + n] = part
+        self.size += n
+        return start
+
+
+class _Moves:
+    """Each agent's moves per (step, own cell, neighbour cells, configuration), as slices of flat arrays.
+
+    The moves of an agent with cost-to-go tables (:class:`mitlplan.team.centralized._Tables`, whose configuration
+    columns are then the agent's interned configurations) are computed for all new keys of a batch at once: one
+    batched ``Post`` query for the new (cell, neighbour cells) pairs (``model.post_rows``), then the automaton's
+    moves on the targets' labels and their cost-to-go as table look-ups. Other agents' moves come key by key from
+    :func:`agent_moves`. Both give the same moves in the same order (targets ascending, then the automaton's order).
+    """
+
+    def __init__(self, model, heuristics, tables, ids: _Interned, delay: int, horizon: int) -> None:
         self.model, self.heuristics, self.ids, self.delay = model, heuristics, ids, delay
-        self.max_cells = max_cells
-        self.cache: dict = {}
+        self.max_cells = len(ids.cells)
         n = model.n_agents
+        self.cache: list[list[dict]] = [[{} for _ in range(horizon)] for _ in range(n)]  # key -> (start, count)
+        self.flat = [_Flat() for _ in range(n)]
         self.columns = [[i, *model.neighbors[i], n + i] for i in range(n)]
+        self.posts: list[dict] = [{} for _ in range(n)]  # (cell, neighbour cells) ids -> target ids, ascending
+        self.tables = list(tables) if tables is not None else [None] * n
+        self.cell_ids = _id_lookup(ids.cells)
+        self.cell_values = np.asarray(ids.cells, dtype=np.int64) if self.cell_ids is not None else None
+        self.rows_of: list = [None] * n  # per agent with tables, per step: cell id -> row of the values (-1: none)
+        self.padded: list = [None] * n  # per step: the values with an inf column (the moves' padding) appended
+        self.moves: list = [None] * n  # (labels, configurations, most moves) next columns
+        for i, table in enumerate(self.tables):
+            if table is None or self.cell_ids is None:
+                self.tables[i] = None
+                continue
+            self.rows_of[i] = []
+            for rows in table.index:
+                lookup = np.full(len(ids.cells), -1, dtype=np.int64)
+                lookup[[ids.cell_id[c] for c in rows]] = list(rows.values())
+                self.rows_of[i].append(lookup)
+            self.padded[i] = [None] * (horizon + 1)
+            width = max(m.shape[1] for m in table.moves) if table.moves else 1
+            q = len(table.configs)
+            self.moves[i] = np.stack([np.pad(m, ((0, 0), (0, width - m.shape[1])), constant_values=q)
+                                      for m in table.moves]) if table.moves else np.full((1, q, 1), q)  # fmt: skip
 
     def of(self, i: int, k: int, key: tuple) -> tuple[list, list, list]:
-        """Targets, next configurations and their cost-to-go (moves that cannot finish left out)."""
-        found = self.cache.get((i, k, key))
-        if found is None:
-            ids = self.ids
-            specs = tuple(ids.cells[c] for c in key[1:-1])
-            moves = agent_moves(self.model, ids.automata[i], self.heuristics[i], i, ids.cells[key[0]], specs,
-                                ids.configs[i][key[-1]], k, self.delay)  # fmt: skip
-            targets = [ids.cell(t) for t, _q, _v in moves]
-            nexts = [ids.config(i, q) for _t, q, _v in moves]
-            values = [int(v) for _t, _q, v in moves]
-            if len(ids.cells) > self.max_cells or len(ids.configs[i]) > 1 << _CONFIG_BITS:
-                raise Declined(f"more than {self.max_cells} cells or 2**{_CONFIG_BITS} configurations")
-            found = self.cache[(i, k, key)] = (targets, nexts, values)
-        return found
+        """Targets, next configurations and their cost-to-go (moves that cannot finish left out), key by key."""
+        ids = self.ids
+        specs = tuple(ids.cells[c] for c in key[1:-1])
+        moves = agent_moves(self.model, ids.automata[i], self.heuristics[i], i, ids.cells[key[0]], specs,
+                            ids.configs[i][key[-1]], k, self.delay)  # fmt: skip
+        targets = [ids.cell(t) for t, _q, _v in moves]
+        nexts = [ids.config(i, q) for _t, q, _v in moves]
+        values = [int(v) for _t, _q, v in moves]
+        if len(ids.cells) > self.max_cells or len(ids.configs[i]) > 1 << _CONFIG_BITS:
+            raise Declined(f"more than {self.max_cells} cells or 2**{_CONFIG_BITS} configurations")
+        return targets, nexts, values
+
+    def _targets(self, i: int, places: np.ndarray) -> list[np.ndarray]:
+        """``Post_i`` of each row ``(cell, neighbour cells)`` of ``places`` (ids), as target ids in ascending
+        order of the cells."""
+        cache = self.posts[i]
+        keys = list(map(tuple, places.tolist()))
+        missing = [m for m, key in enumerate(keys) if key not in cache]
+        if missing:
+            values = self.cell_values
+            cells, neighbours = values[places[missing, 0]], values[places[missing, 1:]]
+            if self.model.post_rows is not None:
+                owner, targets = self.model.post_rows(i, cells, neighbours)
+            else:
+                posts = [sorted(self.model.post(i, c, tuple(nb))) for c, nb in zip(cells.tolist(), neighbours.tolist(),
+                                                                                   strict=True)]  # fmt: skip
+                owner = np.repeat(np.arange(len(posts)), [len(p) for p in posts])
+                targets = np.fromiter((c for p in posts for c in p), dtype=np.int64, count=len(owner))
+            lookup = self.cell_ids
+            found = lookup[np.clip(targets, -1, len(lookup) - 1)]
+            if len(found) and found.min() < 0:
+                raise Declined(f"a Post target outside the {self.max_cells} reachable cells")
+            bounds = np.searchsorted(owner, np.arange(len(missing) + 1)).tolist()
+            for m, key in enumerate(missing):
+                cache[keys[key]] = found[bounds[m] : bounds[m + 1]]
+        return [cache[key] for key in keys]
+
+    def _from_tables(self, i: int, k: int, keys: np.ndarray) -> tuple[np.ndarray, np.ndarray] | None:
+        """The moves of every key (row of ``keys``) at once from the agent's tables: (starts, counts) in
+        ``flat[i]``, or None when a target has no row in the tables at step ``k + 1``."""
+        table = self.tables[i]
+        places = keys[:, :-1]
+        first, inverse = _first_rows(places)
+        posts = self._targets(i, places[first])
+        sizes = np.fromiter(map(len, posts), dtype=np.int64, count=len(posts))
+        flat = np.concatenate(posts) if posts else np.zeros(0, dtype=np.int64)
+        per_key = sizes[inverse]
+        key_of = np.repeat(np.arange(len(keys)), per_key)
+        offsets = np.arange(len(key_of)) - np.repeat(np.cumsum(per_key) - per_key, per_key)
+        targets = flat[np.repeat((np.cumsum(sizes) - sizes)[inverse], per_key) + offsets]
+        rows = self.rows_of[i][k + 1][targets]
+        if len(rows) and rows.min() < 0:
+            return None
+        padded = self.padded[i][k + 1]
+        if padded is None:
+            values = table.values[k + 1]
+            padded = self.padded[i][k + 1] = np.concatenate([values, np.full((len(values), 1), _INF)], axis=1)
+        nexts = self.moves[i][table.label_of[k + 1][rows], keys[key_of, -1]]  # (pairs, most moves)
+        values = padded[rows[:, None], nexts]
+        pair, move = np.nonzero(values < _INF)  # row-major: targets ascending, then the automaton's order
+        counts = np.bincount(key_of[pair], minlength=len(keys))
+        start = self.flat[i].extend(targets[pair], nexts[pair, move], values[pair, move].astype(np.int64))
+        return start + np.cumsum(counts) - counts, counts
 
     def table(self, rows: np.ndarray, i: int, k: int):
         """Per row: start and count of agent ``i``'s moves in the returned flat arrays (targets, nexts, values)."""
-        cols = self.columns[i]
-        local = rows[:, cols]
+        local = rows[:, self.columns[i]]
         first, inverse = _first_rows(local)
-        starts, counts, targets, nexts, values = [], [], [], [], []
-        offset = 0
-        for key in map(tuple, local[first].tolist()):
-            t, q, v = self.of(i, k, key)
-            starts.append(offset)
-            counts.append(len(t))
-            offset += len(t)
-            targets += t
-            nexts += q
-            values += v
-        arr = np.asarray
-        return (arr(starts, dtype=np.int64)[inverse], arr(counts, dtype=np.int64)[inverse],
-                arr(targets, dtype=np.int64), arr(nexts, dtype=np.int64), arr(values, dtype=np.int64))  # fmt: skip
+        distinct = local[first]
+        keys = list(map(tuple, distinct.tolist()))
+        cache = self.cache[i][k]
+        found = [cache.get(key) for key in keys]
+        missing = [m for m, f in enumerate(found) if f is None]
+        if missing:
+            made = self._from_tables(i, k, distinct[missing]) if self.tables[i] is not None else None
+            if made is None:
+                flat = self.flat[i]
+                starts, counts = [], []
+                for m in missing:
+                    t, q, v = self.of(i, k, keys[m])
+                    starts.append(flat.extend(t, q, v))
+                    counts.append(len(t))
+            else:
+                starts, counts = made[0].tolist(), made[1].tolist()
+            for m, start, count in zip(missing, starts, counts, strict=True):
+                found[m] = cache[keys[m]] = (start, count)
+        at = np.array(found, dtype=np.int64).reshape(-1, 2)
+        flat = self.flat[i]
+        return (at[inverse, 0], at[inverse, 1], *(a[: flat.size] for a in flat.arrays))
+
+
+def _id_lookup(cells: list) -> np.ndarray | None:
+    """An array from cell value to its position in ``cells`` (-1: none) when the cells are small non-negative
+    integers (decomposition ids), else None."""
+    if not cells or not all(isinstance(c, (int, np.integer)) and not isinstance(c, bool) for c in cells):
+        return None
+    if min(cells) < 0 or max(cells) >= 4 * len(cells) + 1024:
+        return None
+    lookup = np.full(max(cells) + 2, -1, dtype=np.int64)  # the last entry: -1 for values clipped from above
+    lookup[np.asarray(cells, dtype=np.int64)] = np.arange(len(cells))
+    return lookup
 
 
 class _Store:
@@ -288,7 +409,7 @@ class _Store:
 
 
 def batched_search(model, automata, heuristics, *, horizon: int, delay: int, budget: Budget, reach,
-                   batch: int = 1024, stats: dict | None = None):  # fmt: skip
+                   batch: int = 1024, stats: dict | None = None, tables=None):  # fmt: skip
     """An optimal joint run of exactly ``horizon`` steps, or ``None`` when none exists (the product is exhausted).
 
     The cost is that of :func:`mitlplan.team.centralized.centralized`: per step, the number of agents with a
@@ -314,6 +435,9 @@ def batched_search(model, automata, heuristics, *, horizon: int, delay: int, bud
         Most nodes expanded together.
     stats : dict, optional
         Filled with ``batches`` and (when found) ``cost``.
+    tables : sequence, optional
+        Per agent, the :class:`~mitlplan.team.centralized._Tables` its heuristic reads (or None): the agent's moves
+        are then computed a batch of keys at a time.
 
     Returns
     -------
@@ -352,7 +476,12 @@ def batched_search(model, automata, heuristics, *, horizon: int, delay: int, bud
     universe = sorted(frozenset().union(*(s for agent in reach for s in agent)), key=repr)
     for cell in universe:
         ids.cell(cell)
-    moves = _Moves(model, heuristics, ids, delay, len(universe))
+    tables = list(tables) if tables is not None else [None] * n
+    for i, table in enumerate(tables):  # the tables' configuration columns as the agent's configuration ids
+        if table is not None:
+            for q in table.configs:
+                ids.config(i, q)
+    moves = _Moves(model, heuristics, tables, ids, delay, horizon)
     keys = _Keys([max(1, len(universe).bit_length())] * n + [_CONFIG_BITS] * n)
     store = _Store(horizon)
     # joint row -> least g generated; a joint node is pushed only when its g improves, so every open copy but the

@@ -13,6 +13,7 @@ import heapq
 import itertools
 import time
 from fractions import Fraction  # noqa: F401 - used by the doctests
+from typing import NamedTuple
 
 import numpy as np
 
@@ -103,6 +104,12 @@ def _cost_to_go(model, i, automaton, *, horizon, reach, budget, tables: bool = T
     over the reachable cells come from :func:`_cost_to_go_tables` (backward induction in numpy); anything else,
     and everything when the tables decline, from the recursion over ``_AgentContext.successors``.
     """
+    return _cost_to_go_and_tables(model, i, automaton, horizon=horizon, reach=reach, budget=budget,
+                                  tables=tables)[0]  # fmt: skip
+
+
+def _cost_to_go_and_tables(model, i, automaton, *, horizon, reach, budget, tables: bool = True):
+    """:func:`_cost_to_go` and the :class:`_Tables` its values come from (None when they declined)."""
     ctx = _AgentContext(model, i, automaton, {}, reach, horizon, int(model.dt * automaton.scale))
     memo: dict = {}
     inf = float("inf")
@@ -114,10 +121,9 @@ def _cost_to_go(model, i, automaton, *, horizon, reach, budget, tables: bool = T
             return found
         (cell, k), config = node
         if table is not None:
-            cells, configs, values = table
-            c, q = cells[k].get(cell), configs.get(config)
+            c, q = table.index[k].get(cell), table.config_index.get(config)
             if c is not None and q is not None:
-                value = values[k][c, q]
+                value = table.values[k][c, q]
                 memo[node] = value
                 return value
         if len(memo) & 1023 == 0:
@@ -131,7 +137,7 @@ def _cost_to_go(model, i, automaton, *, horizon, reach, budget, tables: bool = T
         memo[node] = value
         return value
 
-    return h
+    return h, table
 
 
 _POST_CHUNK = 256  # cells per batched Post query between two looks at the clock
@@ -169,6 +175,18 @@ def _target_indices(model, i, cells, specs, index, budget) -> tuple[np.ndarray, 
 _TABLE_CONFIGS = 2048  # most automaton configurations for the tables of _cost_to_go_tables
 
 
+class _Tables(NamedTuple):
+    """The cost-to-go of one agent over its reachable cells (:func:`_cost_to_go_tables`), with what it was built
+    from: the automaton's configurations and their moves per label."""
+
+    index: list  # per step: cell -> row of values[k]
+    config_index: dict  # configuration -> column
+    values: list  # per step: array (cells of the step, configurations) of floats, inf where the agent cannot finish
+    configs: list  # the configurations in column order
+    label_of: list  # per step: the label number of each row's cell
+    moves: list  # per label number: array (configurations, most moves) of next columns, padded with len(configs)
+
+
 def _cost_to_go_tables(ctx: _AgentContext, budget):
     """The recursion of :func:`_cost_to_go` solved backwards over every step at once (numpy), or None.
 
@@ -177,6 +195,7 @@ def _cost_to_go_tables(ctx: _AgentContext, budget):
     sets as their cells) and every automaton configuration reachable under the agent's labels. Returns
     ``(cell index per step, configuration index, value arrays per step)``; None when there are more than
     ``_TABLE_CONFIGS`` configurations or a ``Post`` leaves the reachable cells (then the recursion answers).
+    The result is a :class:`_Tables`.
     """
     model, i, aut, reach, horizon, delay = ctx.model, ctx.i, ctx.automaton, ctx.reach, ctx.horizon, ctx.delay
     inf = float("inf")
@@ -260,7 +279,7 @@ def _cost_to_go_tables(ctx: _AgentContext, budget):
                 now[lo:hi][nonempty] = np.minimum.reduceat(gathered, offsets, axis=0)
             lo = hi
         values[k] = now + weight[None, :]
-    return index, config_index, values
+    return _Tables(index, config_index, values, configs, label_of, padded)
 
 
 def centralized(model, automata, *, horizon, budget, reach=None, search: str = "batched") -> SynthesisOutcome:
@@ -317,13 +336,14 @@ def centralized(model, automata, *, horizon, budget, reach=None, search: str = "
     if horizon is not None:
         reach = reach if reach is not None else reachable_cells(model, horizon, budget=budget)
         t0 = time.perf_counter()
-        heuristics = [_cost_to_go(model, i, aut, horizon=horizon, reach=reach, budget=budget)
-                      for i, aut in enumerate(automata)]  # fmt: skip
+        pairs = [_cost_to_go_and_tables(model, i, aut, horizon=horizon, reach=reach, budget=budget)
+                 for i, aut in enumerate(automata)]  # fmt: skip
+        heuristics, tables = [h for h, _t in pairs], [t for _h, t in pairs]
         stats: dict = {"search": search, "estimate_seconds": round(time.perf_counter() - t0, 6)}
         if search == "batched":
             try:
                 cells = batched_search(model, automata, heuristics, horizon=horizon, delay=product.delay,
-                                       budget=budget, reach=reach, stats=stats)  # fmt: skip
+                                       budget=budget, reach=reach, stats=stats, tables=tables)  # fmt: skip
             except Declined as why:
                 stats = {"search": "astar", "batched_declined": str(why),
                          "estimate_seconds": stats["estimate_seconds"]}  # node by node below

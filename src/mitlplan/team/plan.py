@@ -503,8 +503,11 @@ class Problem:
                 found = label_cache[(i, cell)] = abstractions[i].label(cell)
             return found
 
+        def post_rows(i: int, cells, neighbour_rows) -> tuple:
+            return abstractions[i].post_pairs(cells, neighbour_rows)
+
         return TeamModel(self.names, neighbors, self.start_cells(), self.dt, post, label, post_union, post_each,
-                         post_geometry(self))  # fmt: skip
+                         post_geometry(self), post_rows)  # fmt: skip
 
 
 def _sampled_word(problem: Problem, i: int, cells: Sequence[int], loop_start: int | None) -> TimedWord:

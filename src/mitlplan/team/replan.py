@@ -114,7 +114,7 @@ def without_transitions(model: TeamModel, forbidden: frozenset[tuple]) -> TeamMo
         left_out = by_query.get((i, cell, specs))
         return found - left_out if left_out else found
 
-    return replace(model, post=restricted)
+    return replace(model, post=restricted, post_rows=None)  # the batched exact queries would miss the restriction
 
 
 def replan_until_verified(plan, model: TeamModel, *, search: Callable[[TeamModel, float | None], SynthesisOutcome],

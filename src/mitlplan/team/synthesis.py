@@ -95,6 +95,11 @@ class TeamModel:
     geometry : PostGeometry, optional
         The geometry of ``Post_i`` (:class:`mitlplan.team.geometry.PostGeometry`: ball centres, cell boxes), read by
         strategy ``repair``; None for a model without geometry.
+    post_rows : callable, optional
+        ``post_rows(i, cells, neighbour_rows) -> (row, target)``: for integer cells and exact neighbour cells, the
+        pairs of arrays listing ``post(i, cells[m], tuple(neighbour_rows[m]))`` for every ``m``, sorted by ``m``,
+        then target; computed at once (used by the batched centralized search for the moves of many nodes;
+        default: the single calls).
 
     Examples
     --------
@@ -116,6 +121,7 @@ class TeamModel:
     post_union: Callable[[int, frozenset, tuple], frozenset] | None = None  # the union of post over many cells
     post_each: Callable[[int, Sequence, tuple], list] | None = None  # post of each of many cells
     geometry: object | None = field(default=None, repr=False, compare=False)  # a team.geometry.PostGeometry
+    post_rows: Callable[[int, Sequence, Sequence], tuple] | None = None  # post of many (cell, neighbours) rows
 
     @property
     def n_agents(self) -> int:
