@@ -714,6 +714,9 @@ def test_reachable_cells_computed_at_once_equal_the_union_of_single_posts(transi
                 cells = sorted(batched[i][k])
                 specs = tuple(batched[j][k] for j in model.neighbors[i])
                 assert model.post_each(i, cells, specs) == [model.post(i, c, specs) for c in cells]
+                owner, targets = model.post_each_pairs(i, cells, specs)
+                assert list(zip(owner.tolist(), targets.tolist(), strict=True)) == [
+                    (m, t) for m, c in enumerate(cells) for t in sorted(model.post(i, c, specs))]
         # post_rows (the batched search's query for many exact neighbour configurations) lists the single posts
         assert model.post_rows is not None
         for i in range(model.n_agents):

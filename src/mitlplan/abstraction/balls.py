@@ -268,16 +268,21 @@ class BallQueries:
         i1 = np.minimum(np.floor((cx + full - x0) / hx), nx_ - 1).astype(np.int64)
         j0 = np.maximum(np.floor((cy - full - y0) / hy), 0).astype(np.int64)
         j1 = np.minimum(np.floor((cy + full - y0) / hy), ny_ - 1).astype(np.int64)
-        single = (i1 < i0) | (j1 < j0) | ((i0 == 0) & (j0 == 0) & (i1 == nx_ - 1) & (j1 == ny_ - 1))
-        if r <= 0:
-            single[:] = True
+        owners, cells = [], []
+        if r <= 0:  # the margin leaves no disk
+            return np.zeros(0, dtype=np.int64), np.zeros(0, dtype=np.int64)
+        single = (i1 < i0) | (j1 < j0)  # the window misses the grid: no cell
+        whole = np.flatnonzero(~single & (i0 == 0) & (j0 == 0) & (i1 == nx_ - 1) & (j1 == ny_ - 1))
+        if len(whole):  # the whole-grid test of _cells_in_disk, with its arithmetic: every cell, or as any other
+            r2, right, top = r * r, x0 + nx_ * hx, y0 + ny_ * hy
+            everything = np.arange(self.n_cells, dtype=np.int64)
+            for m, x, y in zip(whole.tolist(), cx[whole].tolist(), cy[whole].tolist(), strict=True):
+                if max(abs(x - x0), abs(right - x)) ** 2 + max(abs(y - y0), abs(top - y)) ** 2 < r2:
+                    single[m] = True
+                    owners.append(np.full(self.n_cells, m, dtype=np.int64))
+                    cells.append(everything)
         small = (i1 - i0 + 1) * (j1 - j0 + 1) <= 256  # the box loop of _cells_in_disk, else its numpy path
         windows = np.stack([i0, i1, j0, j1], axis=1)
-        owners, cells = [], []
-        for m in np.flatnonzero(single).tolist():  # nothing, or the whole-grid test: one at a time
-            found = sorted(self._cells_in_disk(float(cx[m]), float(cy[m]), full))
-            owners.append(np.full(len(found), m, dtype=np.int64))
-            cells.append(np.asarray(found, dtype=np.int64))
         for corner in (True, False):
             members = np.flatnonzero(~single & (small == corner))
             if len(members):
@@ -286,7 +291,7 @@ class BallQueries:
                 cells.append(found)
         owner = np.concatenate(owners) if owners else np.zeros(0, dtype=np.int64)
         cells = np.concatenate(cells) if cells else np.zeros(0, dtype=np.int64)
-        order = np.lexsort((cells, owner))
+        order = np.argsort(owner * max(1, self.n_cells) + cells, kind="stable")  # by centre, then cell
         return owner[order], cells[order]
 
     def _disks_pairs(self, pts: np.ndarray, r: float, windows: np.ndarray, *, corner: bool):

@@ -148,28 +148,40 @@ def _target_indices(model, i, cells, specs, index, budget) -> tuple[np.ndarray, 
     """The positions in ``index`` of the ``Post_i`` targets of every cell of ``cells``, concatenated, and the number
     per cell: ``(flat, sizes)``; None if a target is missing from ``index``. The queries go ``_POST_CHUNK`` cells at
     a time, with ``budget``'s time limit checked between them (one query over a large reachable set can take
-    seconds)."""
-    posts: list = []
-    for start in range(0, len(cells), _POST_CHUNK):
-        budget.check_time()
-        part = cells[start : start + _POST_CHUNK]
-        posts.extend(model.post_each(i, part, specs) if model.post_each is not None else [model.post(i, c, specs)
-                                                                                          for c in part])  # fmt: skip
-    sizes = np.fromiter((len(post) for post in posts), dtype=np.int64, count=len(posts))
+    seconds); with integer cells and ``model.post_each_pairs`` they come as arrays, else as sets."""
+    lookup = None
     if index and all(isinstance(c, (int, np.integer)) for c in index) and 0 <= min(index) and max(index) < 4 * len(
             index) + 1024:  # small non-negative integer cells (decomposition ids): one array lookup for all
         lookup = np.full(max(index) + 2, -1, dtype=np.int64)
         lookup[np.fromiter(index, dtype=np.int64, count=len(index))] = np.fromiter(index.values(), dtype=np.int64,
                                                                                    count=len(index))  # fmt: skip
+    if lookup is not None and model.post_each_pairs is not None:
+        parts, sizes = [], np.zeros(len(cells), dtype=np.int64)
+        for start in range(0, len(cells), _POST_CHUNK):
+            budget.check_time()
+            part = cells[start : start + _POST_CHUNK]
+            owner, targets = model.post_each_pairs(i, part, specs)
+            sizes[start : start + len(part)] = np.bincount(owner, minlength=len(part))
+            parts.append(targets)
+        flat = np.concatenate(parts) if parts else np.zeros(0, dtype=np.int64)
+    else:
+        posts: list = []
+        for start in range(0, len(cells), _POST_CHUNK):
+            budget.check_time()
+            part = cells[start : start + _POST_CHUNK]
+            posts.extend(model.post_each(i, part, specs) if model.post_each is not None else [
+                model.post(i, c, specs) for c in part])  # fmt: skip
+        sizes = np.fromiter((len(post) for post in posts), dtype=np.int64, count=len(posts))
+        if lookup is None:
+            ids = [index.get(t) for post in posts for t in post]
+            if None in ids:
+                return None
+            return np.asarray(ids, dtype=np.int64), sizes
         flat = np.fromiter(itertools.chain.from_iterable(posts), dtype=np.int64, count=int(sizes.sum()))
-        flat = lookup[np.minimum(np.maximum(flat, -1), len(lookup) - 1)]  # -1: outside the reachable cells
-        if len(flat) and flat.min() < 0:
-            return None
-        return flat, sizes
-    ids = [index.get(t) for post in posts for t in post]
-    if None in ids:
+    flat = lookup[np.minimum(np.maximum(flat, -1), len(lookup) - 1)]  # -1: outside the reachable cells
+    if len(flat) and flat.min() < 0:
         return None
-    return np.asarray(ids, dtype=np.int64), sizes
+    return flat, sizes
 
 
 _TABLE_CONFIGS = 2048  # most automaton configurations for the tables of _cost_to_go_tables

@@ -495,6 +495,14 @@ class Problem:
                 return dec.cells_in_disks_each(centres[:, 0, :], radius)
             return [dec.cells_in_disks(c, radius) for c in centres]
 
+        def post_each_pairs(i: int, cells, specs: tuple) -> tuple:
+            found = None if nowhere(specs) else balls(cells, specs)
+            if found is not None and found[0].shape[1] == 1:
+                return dec.cells_in_disks_pairs(found[0][:, 0, :], found[1])
+            posts = [sorted(p) for p in post_each(i, cells, specs)]
+            owner = np.repeat(np.arange(len(posts)), [len(p) for p in posts])
+            return owner, np.fromiter((c for p in posts for c in p), dtype=np.int64, count=len(owner))
+
         label_cache: dict[tuple[int, int], frozenset] = {}
 
         def label(i: int, cell: int) -> frozenset:
@@ -507,7 +515,7 @@ class Problem:
             return abstractions[i].post_pairs(cells, neighbour_rows)
 
         return TeamModel(self.names, neighbors, self.start_cells(), self.dt, post, label, post_union, post_each,
-                         post_geometry(self), post_rows)  # fmt: skip
+                         post_geometry(self), post_rows, post_each_pairs)  # fmt: skip
 
 
 def _sampled_word(problem: Problem, i: int, cells: Sequence[int], loop_start: int | None) -> TimedWord:

@@ -95,6 +95,9 @@ class TeamModel:
     geometry : PostGeometry, optional
         The geometry of ``Post_i`` (:class:`mitlplan.team.geometry.PostGeometry`: ball centres, cell boxes), read by
         strategy ``repair``; None for a model without geometry.
+    post_each_pairs : callable, optional
+        ``post_each_pairs(i, cells, specs) -> (index, target)``: ``post_each`` for integer cells as two arrays, the
+        position in ``cells`` and the target of every pair, sorted by position (used by the estimates).
     post_rows : callable, optional
         ``post_rows(i, cells, neighbour_rows) -> (row, target)``: for integer cells and exact neighbour cells, the
         pairs of arrays listing ``post(i, cells[m], tuple(neighbour_rows[m]))`` for every ``m``, sorted by ``m``,
@@ -122,6 +125,7 @@ class TeamModel:
     post_each: Callable[[int, Sequence, tuple], list] | None = None  # post of each of many cells
     geometry: object | None = field(default=None, repr=False, compare=False)  # a team.geometry.PostGeometry
     post_rows: Callable[[int, Sequence, Sequence], tuple] | None = None  # post of many (cell, neighbours) rows
+    post_each_pairs: Callable[[int, Sequence, tuple], tuple] | None = None  # post_each as (cell index, target)
 
     @property
     def n_agents(self) -> int:
