@@ -159,10 +159,11 @@ class _Closed:
         slots = self._hash(words)
         pending = np.arange(len(words))
         owner = self.owner
+        single = words[:, 0] if self.n_words == 1 else None  # one word: compare as a vector
         while len(pending):
             probe = slots[pending]
             stored = self.keys[probe]
-            same = (stored == words[pending]).all(axis=1)
+            same = stored[:, 0] == single[pending] if single is not None else (stored == words[pending]).all(axis=1)
             free = stored[:, 0] == _EMPTY
             if free.any():  # several rows may claim one free slot: one gets it, the others look at it again
                 claim, at = pending[free], probe[free]
@@ -259,6 +260,8 @@ class _Moves:
         self.columns = [[i, *model.neighbors[i], n + i] for i in range(n)]
         self.posts: list[dict] = [{} for _ in range(n)]  # (cell, neighbour cells) ids -> target ids, ascending
         self.tables = list(tables) if tables is not None else [None] * n
+        # each agent's key width for configurations: the tables' columns (all its configurations), else 2**20
+        self.config_bits = [_CONFIG_BITS if t is None else max(1, len(t.configs).bit_length()) for t in self.tables]
         self.cell_ids = _id_lookup(ids.cells)
         self.cell_values = np.asarray(ids.cells, dtype=np.int64) if self.cell_ids is not None else None
         self.rows_of: list = [None] * n  # per agent with tables, per step: cell id -> row of the values (-1: none)
@@ -288,8 +291,8 @@ class _Moves:
         targets = [ids.cell(t) for t, _q, _v in moves]
         nexts = [ids.config(i, q) for _t, q, _v in moves]
         values = [int(v) for _t, _q, v in moves]
-        if len(ids.cells) > self.max_cells or len(ids.configs[i]) > 1 << _CONFIG_BITS:
-            raise Declined(f"more than {self.max_cells} cells or 2**{_CONFIG_BITS} configurations")
+        if len(ids.cells) > self.max_cells or len(ids.configs[i]) > 1 << self.config_bits[i]:
+            raise Declined(f"more than {self.max_cells} cells or 2**{self.config_bits[i]} configurations")
         return targets, nexts, values
 
     def _targets(self, i: int, places: np.ndarray) -> list[np.ndarray]:
@@ -482,7 +485,7 @@ def batched_search(model, automata, heuristics, *, horizon: int, delay: int, bud
             for q in table.configs:
                 ids.config(i, q)
     moves = _Moves(model, heuristics, tables, ids, delay, horizon)
-    keys = _Keys([max(1, len(universe).bit_length())] * n + [_CONFIG_BITS] * n)
+    keys = _Keys([max(1, len(universe).bit_length())] * n + moves.config_bits)
     store = _Store(horizon)
     # joint row -> least g generated; a joint node is pushed only when its g improves, so every open copy but the
     # cheapest is stale, and a stale copy's successors are never cheaper than those already generated
