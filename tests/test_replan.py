@@ -109,15 +109,15 @@ def test_a_lasso_plan_that_cuts_a_corner_is_replanned_too():
 
 
 def _overshooting_hub(transitions="paper"):
-    """The hub with six leaves of examples/hub_six_leaves.yaml at dt = 0.3, lam = 0.8: N_i dt = 1.8 for the hub."""
+    """The hub with six leaves of examples/hub_six_leaves.yaml at dt = 0.4, lam = 0.8: N_i dt = 2.4 for the hub."""
     import yaml
 
     data = yaml.safe_load((Path(__file__).resolve().parents[1] / "examples" / "hub_six_leaves.yaml").read_text())
     data.pop("synthesis")
-    data["abstraction"].update(dt="0.3", lam=0.8, transitions=transitions)
-    data["horizon"] = 5
+    data["abstraction"].update(dt="0.4", lam=0.8, transitions=transitions)
+    data["horizon"] = 4
     for agent in data["agents"]:
-        agent["formula"] = "F[0.4,1.5] up"
+        agent["formula"] = "F[0.4,1.6] up"
     return parse_scenario(data).problem()
 
 
@@ -125,16 +125,16 @@ def test_auto_plans_with_flow_transitions_when_the_papers_overshoot_and_fail_ste
     from mitlplan.team.replan import overshooting_agents
 
     problem = _overshooting_hub()
-    assert {name: str(v) for name, v in overshooting_agents(problem).items()} == {"hub": "9/5"}
+    assert {name: str(v) for name, v in overshooting_agents(problem).items()} == {"hub": "12/5"}
     alone = synthesize(problem, strategy="best_response", timeout=60)  # the paper's transitions only
     assert alone.status == "solved" and not alone.verified and alone.problem.transitions == "paper"
-    assert "hint: the paper's transitions overshoot where N_i dt > 1 (hub 1.8" in alone.summary()
+    assert "hint: the paper's transitions overshoot where N_i dt > 1 (hub 2.4" in alone.summary()
     assert "dt <= 1/6" in alone.summary()
     plan = synthesize(problem, strategy="auto", timeout=60)
     assert plan.status == "solved" and plan.verified, plan.verification
     assert plan.problem.transitions == "flow" and plan.problem.dt == problem.dt
     fallback = plan.stats["transitions_fallback"]
-    assert fallback["overshooting"] == {"hub": "1.8"} and fallback["first_plan_failures"]
+    assert fallback["overshooting"] == {"hub": "2.4"} and fallback["first_plan_failures"]
     assert any("agent hub needs" in f for f in fallback["first_plan_failures"])
     assert "transitions: flow, after the plan with the paper's transitions failed step 5" in plan.summary()
     # the flow plan is a plan of the flow problem, verified as such
@@ -158,16 +158,16 @@ def test_transitions_chosen_in_the_file_or_on_the_command_line_are_kept(tmp_path
     assert parse_scenario(data).synthesis_options()["transitions_fallback"] is False
     data["abstraction"].pop("transitions")
     assert "transitions_fallback" not in parse_scenario(data).synthesis_options()
-    data["abstraction"].update(dt="0.3", lam=0.8)
-    data["horizon"] = 5
+    data["abstraction"].update(dt="0.4", lam=0.8)
+    data["horizon"] = 4
     for agent in data["agents"]:
-        agent["formula"] = "F[0.4,1.5] up"
+        agent["formula"] = "F[0.4,1.6] up"
     path = tmp_path / "hub.yaml"
     path.write_text(yaml.safe_dump(data), encoding="utf-8")
     assert main(["solve", str(path), "--out", str(tmp_path / "auto"), "-q"]) == 0  # switched to flow, verified
     written = json.loads((tmp_path / "auto" / "plan.json").read_text(encoding="utf-8"))
     assert written["transitions"] == "flow" and written["stats"]["transitions_fallback"]["overshooting"] == {
-        "hub": "1.8"}  # fmt: skip
+        "hub": "2.4"}  # fmt: skip
     assert main(["solve", str(path), "--out", str(tmp_path / "paper"), "--transitions", "paper", "-q"]) == 1
     kept = json.loads((tmp_path / "paper" / "plan.json").read_text(encoding="utf-8"))
     assert kept["transitions"] == "paper" and "transitions_fallback" not in kept["stats"]

@@ -154,8 +154,13 @@ def best_response(model, automata, *, horizon, budget, reach=None, max_rounds=No
     reach = reach if reach is not None else reachable_cells(model, horizon, budget=budget)
     max_rounds = 4 * n if max_rounds is None else max_rounds
     runs: dict[int, tuple] = {}
+    from .centralized import _cost_to_go  # (that module imports this one's)
+
+    # each agent's exact cost-to-go alone, its neighbours anywhere they can be: a consistent lower bound also
+    # against the neighbours' actual runs (their cells are among those), so every search below is an A* search
+    estimates = [_cost_to_go(model, a, automata[a], horizon=horizon, reach=reach, budget=budget) for a in range(n)]
     for a in range(n):
-        found = plan_agent(model, a, automata[a], horizon=horizon, reach=reach, budget=budget)
+        found = plan_agent(model, a, automata[a], horizon=horizon, reach=reach, budget=budget, estimate=estimates[a])
         if not found:
             return SynthesisOutcome(None, "best response iteration", proven_infeasible=True, stats={"rounds": 0})
         runs[a] = found[0][1]
@@ -171,7 +176,7 @@ def best_response(model, automata, *, horizon, budget, reach=None, max_rounds=No
         for a in range(n):
             others = {b: runs[b] for b in range(n) if b != a}
             found = plan_agent(model, a, automata[a], horizon=horizon, fixed=others, reach=reach, budget=budget,
-                               protect=False, prefer=runs[a])  # fmt: skip
+                               protect=False, prefer=runs[a], estimate=estimates[a])  # fmt: skip
             stats["replans"] += 1
             if not found:
                 stuck.append(a)

@@ -350,6 +350,7 @@ class _AgentContext:
     delay: int
     protect: bool = True
     prefer: tuple | None = None  # a run to stay close to (ties in cost go to fewer steps off it)
+    labelled: dict = field(default_factory=dict, init=False, repr=False)  # a Post's targets, in order, with labels
 
     def spec(self, j: int, k: int) -> NeighbourSpec:
         run = self.fixed.get(j)
@@ -381,11 +382,19 @@ class _AgentContext:
             weight *= self.horizon + 1  # lexicographic: the task's cost first, then the steps off ``prefer``
         out = []
         check = self.protect and k + 1 < self.horizon and any(j in self.fixed for j in model.neighbors[self.i])
-        for target in _sorted_cells(model.post(self.i, cell, specs)):
+        post = model.post(self.i, cell, specs)
+        targets = self.labelled.get(post)
+        if targets is None:
+            targets = self.labelled[post] = tuple((t, model.label(self.i, t)) for t in _sorted_cells(post))
+        steps: dict = {}  # the automaton's step per label (many targets share one)
+        for target, label in targets:
             if check and not self.allowed(target, k + 1):
                 continue
             w = weight if prefer is None or target == prefer[k + 1] else weight + 1
-            for nxt in aut.successors(config, self.delay, model.label(self.i, target)):
+            nexts = steps.get(label)
+            if nexts is None:
+                nexts = steps[label] = aut.successors(config, self.delay, label)
+            for nxt in nexts:
                 out.append((((target, k + 1), nxt), w, None))
         return out
 
@@ -446,7 +455,8 @@ def plan_agent(
         ordered by cost plus estimate (A*) and never enters nodes estimated ``inf``. The first run has the same
         (optimal) cost; the later ones may differ, since neither order is an exact k-best (copies of one cell
         sequence through different automaton configurations share each node's ``count`` expansions, and the two
-        orders expand them differently). Not with ``prefer`` (its costs are scaled).
+        orders expand them differently). With ``prefer`` it is scaled as the costs are (by ``horizon + 1``),
+        which keeps it a consistent lower bound.
     give_up_after : int, optional
         Return ``None`` once the enumeration has generated more than this many moves (edges) without ending.
 
@@ -483,8 +493,12 @@ def plan_agent(
         (_cell, k), config = node
         return k == horizon and automaton.is_final(config)
 
-    if estimate is not None and prefer is not None:
-        raise ValueError("plan_agent: an estimate cannot be combined with prefer (its costs are scaled)")
+    if estimate is not None and prefer is not None:  # the costs are task cost * (horizon + 1) + steps off prefer
+        unscaled = estimate
+
+        def estimate(node):
+            return unscaled(node) * (horizon + 1)
+
     return _k_best(initial, ctx.successors, final, count, budget, project=lambda node: node[0][0],
                    depth=lambda node: node[0][1], estimate=estimate, give_up_after=give_up_after)
 
