@@ -202,8 +202,9 @@ def test_cells_in_disks_pairs_list_each_centres_cells_in_order(dmax):
     """The (centre, cell) pairs, sorted by centre then cell, list exactly each centre's single query."""
     dec = decompose([(-10, 10), (-10, 10)], REGIONS, dmax=dmax)
     rng = np.random.default_rng(7)
-    for count, r in ((1, 0.3), (50, 0.7), (80, 2.5), (40, 9.0), (20, 30.0), (30, 1e-12)):
+    for count, r in ((1, 0.3), (50, 0.7), (80, 2.5), (40, 9.0), (20, 30.0), (30, 1e-12), (30, 0.0)):
         centres = rng.uniform(-11, 11, (count, 2))
+        centres = np.concatenate([centres, [[1e19, 0.5], [-1e300, -1e300]]])  # far outside: no cell, no overflow
         owner, cells = dec.cells_in_disks_pairs(centres, r)
         assert list(zip(owner.tolist(), cells.tolist(), strict=True)) == [
             (m, c) for m, p in enumerate(centres) for c in sorted(dec.cells_in_ball(p, r))]

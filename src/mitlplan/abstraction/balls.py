@@ -235,8 +235,8 @@ class BallQueries:
 
         The disks whose window has at most 256 grid boxes take the box test of the single query's loop, the
         larger ones its vectorised test, each over its own window of boxes and in one array computation for all
-        centres; whole-grid windows, and ``radius <= 0``, go one at a time. The cells of a centre are those of
-        its single query.
+        centres; the whole-grid test runs per centre, and a radius of at most ``ball_margin`` (0: the cell
+        holding the centre) goes one centre at a time. The cells of a centre are those of its single query.
 
         Parameters
         ----------
@@ -263,14 +263,17 @@ class BallQueries:
             raise _geometry_error(f"cells_in_disks_pairs is for 2-D decompositions, this one has dimension {self.dim}")
         (x0, y0), (hx, hy), (nx_, ny_) = self.lo, self.h, self.shape
         r = full - self.ball_margin
-        cx, cy = pts[:, 0], pts[:, 1]  # the window of _cells_in_disk per centre, with its arithmetic
-        i0 = np.maximum(np.floor((cx - full - x0) / hx), 0).astype(np.int64)
-        i1 = np.minimum(np.floor((cx + full - x0) / hx), nx_ - 1).astype(np.int64)
-        j0 = np.maximum(np.floor((cy - full - y0) / hy), 0).astype(np.int64)
-        j1 = np.minimum(np.floor((cy + full - y0) / hy), ny_ - 1).astype(np.int64)
+        if full <= 0 or r <= 0:  # a radius of 0 (the cell holding the centre), or no disk left by the margin
+            found = [sorted(self._cells_in_ball(p, full)) for p in pts]
+            owner = np.repeat(np.arange(len(found), dtype=np.int64), [len(f) for f in found])
+            return owner, np.fromiter((c for f in found for c in f), dtype=np.int64, count=len(owner))
+        cx, cy = pts[:, 0], pts[:, 1]  # the window of _cells_in_disk per centre, with its arithmetic (clipped
+        # to one box past the grid before the cast to integers, which changes no window: it still misses the grid)
+        i0 = np.clip(np.floor((cx - full - x0) / hx), 0, nx_).astype(np.int64)
+        i1 = np.clip(np.floor((cx + full - x0) / hx), -1, nx_ - 1).astype(np.int64)
+        j0 = np.clip(np.floor((cy - full - y0) / hy), 0, ny_).astype(np.int64)
+        j1 = np.clip(np.floor((cy + full - y0) / hy), -1, ny_ - 1).astype(np.int64)
         owners, cells = [], []
-        if r <= 0:  # the margin leaves no disk
-            return np.zeros(0, dtype=np.int64), np.zeros(0, dtype=np.int64)
         single = (i1 < i0) | (j1 < j0)  # the window misses the grid: no cell
         whole = np.flatnonzero(~single & (i0 == 0) & (j0 == 0) & (i1 == nx_ - 1) & (j1 == ny_ - 1))
         if len(whole):  # the whole-grid test of _cells_in_disk, with its arithmetic: every cell, or as any other

@@ -277,10 +277,10 @@ class _Moves:
                 lookup[[ids.cell_id[c] for c in rows]] = list(rows.values())
                 self.rows_of[i].append(lookup)
             self.padded[i] = [None] * (horizon + 1)
-            width = max(m.shape[1] for m in table.moves) if table.moves else 1
+            width = max(m.shape[1] for m in table.moves)  # (one array per label: there is at least one)
             q = len(table.configs)
             self.moves[i] = np.stack([np.pad(m, ((0, 0), (0, width - m.shape[1])), constant_values=q)
-                                      for m in table.moves]) if table.moves else np.full((1, q, 1), q)  # fmt: skip
+                                      for m in table.moves])  # fmt: skip
 
     def of(self, i: int, k: int, key: tuple) -> tuple[list, list, list]:
         """Targets, next configurations and their cost-to-go (moves that cannot finish left out), key by key."""

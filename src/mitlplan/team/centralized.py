@@ -204,10 +204,10 @@ def _cost_to_go_tables(ctx: _AgentContext, budget):
 
     ``h_H(c, q) = 0`` if ``q`` is final, else ``inf``; ``h_k(c, q) = w(q) + min_{t in Post(c), q' in
     succ(q, L(t))} h_{k+1}(t, q')`` over the agent's reachable cells ``reach[i][k]`` (the neighbours' reachable
-    sets as their cells) and every automaton configuration reachable under the agent's labels. Returns
-    ``(cell index per step, configuration index, value arrays per step)``; None when there are more than
-    ``_TABLE_CONFIGS`` configurations or a ``Post`` leaves the reachable cells (then the recursion answers).
-    The result is a :class:`_Tables`.
+    sets as their cells) and every automaton configuration reachable under the agent's labels. Returns a
+    :class:`_Tables` (cell index per step, configuration index, value arrays per step, and what they were built
+    from); None when there are more than ``_TABLE_CONFIGS`` configurations or a ``Post`` leaves the reachable cells
+    (then the recursion answers).
     """
     model, i, aut, reach, horizon, delay = ctx.model, ctx.i, ctx.automaton, ctx.reach, ctx.horizon, ctx.delay
     inf = float("inf")

@@ -95,14 +95,19 @@ class TeamModel:
     geometry : PostGeometry, optional
         The geometry of ``Post_i`` (:class:`mitlplan.team.geometry.PostGeometry`: ball centres, cell boxes), read by
         strategy ``repair``; None for a model without geometry.
-    post_each_pairs : callable, optional
-        ``post_each_pairs(i, cells, specs) -> (index, target)``: ``post_each`` for integer cells as two arrays, the
-        position in ``cells`` and the target of every pair, sorted by position (used by the estimates).
     post_rows : callable, optional
         ``post_rows(i, cells, neighbour_rows) -> (row, target)``: for integer cells and exact neighbour cells, the
         pairs of arrays listing ``post(i, cells[m], tuple(neighbour_rows[m]))`` for every ``m``, sorted by ``m``,
         then target; computed at once (used by the batched centralized search for the moves of many nodes;
         default: the single calls).
+    post_each_pairs : callable, optional
+        ``post_each_pairs(i, cells, specs) -> (index, target)``: ``post_each`` for integer cells as two arrays, the
+        position in ``cells`` and the target of every pair, sorted by position (used by the estimates).
+
+    These four compute what ``post`` does, faster, and are not derived from it: a model made with
+    ``dataclasses.replace(model, post=...)`` must drop ``post_rows`` (``None``), which the search's moves use. The
+    others feed only over-approximations (reachable cells, estimates), for which the sets of a less restricted
+    ``post`` are a sound relaxation.
 
     Examples
     --------
