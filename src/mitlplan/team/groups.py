@@ -154,13 +154,27 @@ def best_response(model, automata, *, horizon, budget, reach=None, max_rounds=No
     reach = reach if reach is not None else reachable_cells(model, horizon, budget=budget)
     max_rounds = 4 * n if max_rounds is None else max_rounds
     runs: dict[int, tuple] = {}
-    from .centralized import _cost_to_go  # (that module imports this one's)
+    # imported here, as centralized above: both import synthesis, which imports this module
+    from .centralized import _cost_to_go
+    from .individual_runs import _PLAIN_MOVES
 
-    # each agent's exact cost-to-go alone, its neighbours anywhere they can be: a consistent lower bound also
-    # against the neighbours' actual runs (their cells are among those), so every search below is an A* search
-    estimates = [_cost_to_go(model, a, automata[a], horizon=horizon, reach=reach, budget=budget) for a in range(n)]
+    estimates: dict = {}
+
+    def respond(a: int, **options):
+        """Agent ``a``'s cheapest run: in Dijkstra's order, or, once a search of ``a`` has run long, in A* order
+        with its exact cost-to-go alone (neighbours anywhere they can be: a consistent lower bound also against
+        their actual runs, whose cells are among those)."""
+        if a not in estimates:
+            found = plan_agent(model, a, automata[a], horizon=horizon, reach=reach, budget=budget,
+                               give_up_after=_PLAIN_MOVES * sum(len(cells) for cells in reach[a]), **options)
+            if found is not None:
+                return found
+            estimates[a] = _cost_to_go(model, a, automata[a], horizon=horizon, reach=reach, budget=budget)
+        return plan_agent(model, a, automata[a], horizon=horizon, reach=reach, budget=budget, estimate=estimates[a],
+                          **options)  # fmt: skip
+
     for a in range(n):
-        found = plan_agent(model, a, automata[a], horizon=horizon, reach=reach, budget=budget, estimate=estimates[a])
+        found = respond(a)
         if not found:
             return SynthesisOutcome(None, "best response iteration", proven_infeasible=True, stats={"rounds": 0})
         runs[a] = found[0][1]
@@ -175,8 +189,7 @@ def best_response(model, automata, *, horizon, budget, reach=None, max_rounds=No
         stuck = []  # agents without a best response this round
         for a in range(n):
             others = {b: runs[b] for b in range(n) if b != a}
-            found = plan_agent(model, a, automata[a], horizon=horizon, fixed=others, reach=reach, budget=budget,
-                               protect=False, prefer=runs[a], estimate=estimates[a])  # fmt: skip
+            found = respond(a, fixed=others, protect=False, prefer=runs[a])
             stats["replans"] += 1
             if not found:
                 stuck.append(a)
