@@ -461,7 +461,11 @@ def plan_agent(
         (optimal) cost; the later ones may differ, since neither order is an exact k-best (copies of one cell
         sequence through different automaton configurations share each node's ``count`` expansions, and the two
         orders expand them differently). With ``prefer`` it is scaled as the costs are (by ``horizon + 1``),
-        which keeps it a consistent lower bound.
+        which keeps it a consistent lower bound. The estimate must be a lower bound for this search: the agent's
+        cost-to-go alone, its neighbours anywhere in ``reach``, is one when every neighbour is fixed (exact
+        cells, as in best response) or unfixed, but not necessarily when only some are and the model's ``post``
+        for a mix of exact cells and sets is not contained in its ``post`` for the sets alone (``TeamModel``
+        promises only a superset of the union for each set).
     give_up_after : int, optional
         Return ``None`` once the enumeration has generated more than this many moves (edges) without ending.
 
