@@ -19,7 +19,7 @@ import numpy as np
 
 from ..automata.alternating import FormulaAutomaton  # noqa: F401 - used by the doctests
 from ..wts.search import Budget, lasso_search
-from .batched import Declined, agent_moves, batched_search
+from .batched import Declined, _id_lookup, agent_moves, batched_search
 from .synthesis import JointRun, SynthesisOutcome, TeamModel, _AgentContext, reachable_cells  # noqa: F401
 
 
@@ -149,12 +149,9 @@ def _target_indices(model, i, cells, specs, index, budget) -> tuple[np.ndarray, 
     per cell: ``(flat, sizes)``; None if a target is missing from ``index``. The queries go ``_POST_CHUNK`` cells at
     a time, with ``budget``'s time limit checked between them (one query over a large reachable set can take
     seconds); with integer cells and ``model.post_each_pairs`` they come as arrays, else as sets."""
-    lookup = None
-    if index and all(isinstance(c, (int, np.integer)) for c in index) and 0 <= min(index) and max(index) < 4 * len(
-            index) + 1024:  # small non-negative integer cells (decomposition ids): one array lookup for all
-        lookup = np.full(max(index) + 2, -1, dtype=np.int64)
-        lookup[np.fromiter(index, dtype=np.int64, count=len(index))] = np.fromiter(index.values(), dtype=np.int64,
-                                                                                   count=len(index))  # fmt: skip
+    # small non-negative integer cells (decomposition ids): one array lookup for all (``index`` numbers its cells
+    # in order)
+    lookup = _id_lookup(list(index))
     if lookup is not None and model.post_each_pairs is not None:
         parts, sizes = [], np.zeros(len(cells), dtype=np.int64)
         for start in range(0, len(cells), _POST_CHUNK):
