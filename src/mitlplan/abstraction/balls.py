@@ -223,7 +223,7 @@ class BallQueries:
         [[0], [7]]
         """
         pts = np.asarray(centres, dtype=float).reshape(-1, self.dim)
-        if self.dim != 2 or float(radius) <= 0 or len(pts) <= 1:
+        if self.dim != 2:
             return [self._cells_in_ball(p, radius) for p in pts]
         owner, cells = self.cells_in_disks_pairs(pts, radius)
         bounds = np.searchsorted(owner, np.arange(len(pts) + 1)).tolist()
@@ -264,9 +264,7 @@ class BallQueries:
         (x0, y0), (hx, hy), (nx_, ny_) = self.lo, self.h, self.shape
         r = full - self.ball_margin
         if full <= 0 or r <= 0:  # a radius of 0 (the cell holding the centre), or no disk left by the margin
-            found = [sorted(self._cells_in_ball(p, full)) for p in pts]
-            owner = np.repeat(np.arange(len(found), dtype=np.int64), [len(f) for f in found])
-            return owner, np.fromiter((c for f in found for c in f), dtype=np.int64, count=len(owner))
+            return set_pairs(self._cells_in_ball(p, full) for p in pts)
         cx, cy = pts[:, 0], pts[:, 1]  # the window of _cells_in_disk per centre, with its arithmetic (clipped
         # to one box past the grid before the cast to integers, which changes no window: it still misses the grid)
         i0 = np.clip(np.floor((cx - full - x0) / hx), 0, nx_).astype(np.int64)
@@ -453,6 +451,20 @@ class BallQueries:
         for _, cid in entries:
             seen.setdefault(cid, None)
         return tuple(seen)
+
+
+def set_pairs(sets) -> tuple[np.ndarray, np.ndarray]:
+    """``(index, element)`` arrays listing the integer sets ``sets``, each in ascending order: the form of
+    :meth:`BallQueries.cells_in_disks_pairs` for answers computed one set at a time.
+
+    Examples
+    --------
+    >>> [a.tolist() for a in set_pairs([{3, 1}, set(), {2}])]
+    [[0, 0, 2], [1, 3, 2]]
+    """
+    ordered = [sorted(s) for s in sets]
+    owner = np.repeat(np.arange(len(ordered), dtype=np.int64), [len(s) for s in ordered])
+    return owner, np.fromiter((c for s in ordered for c in s), dtype=np.int64, count=len(owner))
 
 
 def _gap(lo, c, h):

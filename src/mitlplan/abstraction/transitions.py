@@ -28,6 +28,7 @@ from ..dynamics.bounds import ParameterError
 from ..dynamics.coupled import CoupledSystem
 from ..errors import MitlplanError
 from ..exact import format_fraction, to_fraction
+from .balls import set_pairs
 from .decomposition import Decomposition, GeometryError, service_set
 from .landing import landing_point  # noqa: F401 - re-exported
 
@@ -520,9 +521,7 @@ class AgentAbstraction:
                 return dec._cells_in_ball(a * xg[cell] + b * xg[list(nb)].sum(axis=0), r)
 
             def _post_many(cells: np.ndarray, nb: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
-                posts = [sorted(_post(c, tuple(row))) for c, row in zip(cells.tolist(), nb.tolist(), strict=True)]
-                owner = np.repeat(np.arange(len(posts)), [len(p) for p in posts])
-                return owner, np.fromiter((c for p in posts for c in p), dtype=np.int64, count=len(owner))
+                return set_pairs(_post(c, tuple(row)) for c, row in zip(cells.tolist(), nb.tolist(), strict=True))
 
         def _trans(cell: int, nb: tuple[int, ...], target: int) -> CellTransition:
             xi = xg[cell]

@@ -32,6 +32,7 @@ import itertools
 
 import numpy as np
 
+from ..abstraction.balls import set_pairs
 from ..wts.search import Budget
 
 _INF = float("inf")
@@ -260,6 +261,10 @@ class _Moves:
         self.columns = [[i, *model.neighbors[i], n + i] for i in range(n)]
         self.posts: list[dict] = [{} for _ in range(n)]  # (cell, neighbour cells) ids -> target ids, ascending
         self.tables = list(tables) if tables is not None else [None] * n
+        for i, table in enumerate(self.tables):  # the tables' configuration columns as the agent's configuration ids
+            if table is not None:
+                for q in table.configs:
+                    ids.config(i, q)
         # each agent's key width for configurations: the tables' columns (all its configurations), else 2**20
         self.config_bits = [_CONFIG_BITS if t is None else max(1, len(t.configs).bit_length()) for t in self.tables]
         self.cell_ids = _id_lookup(ids.cells)
@@ -307,10 +312,8 @@ class _Moves:
             if self.model.post_rows is not None:
                 owner, targets = self.model.post_rows(i, cells, neighbours)
             else:
-                posts = [sorted(self.model.post(i, c, tuple(nb))) for c, nb in zip(cells.tolist(), neighbours.tolist(),
-                                                                                   strict=True)]  # fmt: skip
-                owner = np.repeat(np.arange(len(posts)), [len(p) for p in posts])
-                targets = np.fromiter((c for p in posts for c in p), dtype=np.int64, count=len(owner))
+                owner, targets = set_pairs(self.model.post(i, c, tuple(nb)) for c, nb in zip(
+                    cells.tolist(), neighbours.tolist(), strict=True))  # fmt: skip
             lookup = self.cell_ids
             found = lookup[np.clip(targets, -1, len(lookup) - 1)]
             if len(found) and found.min() < 0:
@@ -329,10 +332,8 @@ class _Moves:
         posts = self._targets(i, places[first])
         sizes = np.fromiter(map(len, posts), dtype=np.int64, count=len(posts))
         flat = np.concatenate(posts) if posts else np.zeros(0, dtype=np.int64)
-        per_key = sizes[inverse]
-        key_of = np.repeat(np.arange(len(keys)), per_key)
-        offsets = np.arange(len(key_of)) - np.repeat(np.cumsum(per_key) - per_key, per_key)
-        targets = flat[np.repeat((np.cumsum(sizes) - sizes)[inverse], per_key) + offsets]
+        key_of, at = _ranges((np.cumsum(sizes) - sizes)[inverse], sizes[inverse])  # each key's targets in flat
+        targets = flat[at]
         rows = self.rows_of[i][k + 1][targets]
         if len(rows) and rows.min() < 0:
             return None
@@ -372,6 +373,12 @@ class _Moves:
         at = np.array(found, dtype=np.int64).reshape(-1, 2)
         flat = self.flat[i]
         return (at[inverse, 0], at[inverse, 1], *(a[: flat.size] for a in flat.arrays))
+
+
+def _ranges(starts: np.ndarray, counts: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+    """The slices ``starts[m] : starts[m] + counts[m]`` laid end to end: for every position, ``m`` and the index."""
+    owner = np.repeat(np.arange(len(counts)), counts)
+    return owner, starts[owner] + (np.arange(len(owner)) - np.repeat(np.cumsum(counts) - counts, counts))
 
 
 def _id_lookup(cells: list) -> np.ndarray | None:
@@ -479,11 +486,6 @@ def batched_search(model, automata, heuristics, *, horizon: int, delay: int, bud
     universe = sorted(frozenset().union(*(s for agent in reach for s in agent)), key=repr)
     for cell in universe:
         ids.cell(cell)
-    tables = list(tables) if tables is not None else [None] * n
-    for i, table in enumerate(tables):  # the tables' configuration columns as the agent's configuration ids
-        if table is not None:
-            for q in table.configs:
-                ids.config(i, q)
     moves = _Moves(model, heuristics, tables, ids, delay, horizon)
     keys = _Keys([max(1, len(universe).bit_length())] * n + moves.config_bits)
     store = _Store(horizon)
@@ -550,8 +552,7 @@ def batched_search(model, automata, heuristics, *, horizon: int, delay: int, bud
         starts, counts, targets, nexts, values = moves.table(rows[:, : 2 * n], j, k)
         if len(weight_tables[j]) != len(ids.weights[j]):
             weight_tables[j] = np.asarray(ids.weights[j], dtype=np.int64)
-        pick = np.repeat(np.arange(len(rows)), counts)
-        move = starts[pick] + (np.arange(len(pick)) - np.repeat(np.cumsum(counts) - counts, counts))
+        pick, move = _ranges(starts, counts)
         rows, g, hold, hnew, sid = rows[pick], g[pick], hold[pick], hnew[pick], sid[pick]
         f = F + weight_tables[j][rows[:, n + j]] + values[move] - hold[:, j]
         g = g + weight_tables[j][rows[:, n + j]]

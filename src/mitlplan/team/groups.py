@@ -159,6 +159,7 @@ def best_response(model, automata, *, horizon, budget, reach=None, max_rounds=No
     from .individual_runs import _PLAIN_MOVES
 
     estimates: dict = {}
+    moves = [_PLAIN_MOVES * sum(len(cells) for cells in reach[a]) for a in range(n)]  # a long search, per agent
 
     def respond(a: int, **options):
         """Agent ``a``'s cheapest run: in Dijkstra's order, or, once a search of ``a`` has run long, in A* order
@@ -166,7 +167,7 @@ def best_response(model, automata, *, horizon, budget, reach=None, max_rounds=No
         their actual runs, whose cells are among those)."""
         if a not in estimates:
             found = plan_agent(model, a, automata[a], horizon=horizon, reach=reach, budget=budget,
-                               give_up_after=_PLAIN_MOVES * sum(len(cells) for cells in reach[a]), **options)
+                               give_up_after=moves[a], **options)
             if found is not None:
                 return found
             estimates[a] = _cost_to_go(model, a, automata[a], horizon=horizon, reach=reach, budget=budget)

@@ -21,6 +21,7 @@ from functools import lru_cache
 
 import numpy as np
 
+from ..abstraction.balls import set_pairs
 from ..abstraction.decomposition import Decomposition
 from ..abstraction.transitions import TRANSITIONS, AgentAbstraction, TransitionError, transition_coefficients
 from ..control.optimal import optimal_inputs
@@ -499,9 +500,7 @@ class Problem:
             found = None if nowhere(specs) else balls(cells, specs)
             if found is not None and found[0].shape[1] == 1:
                 return dec.cells_in_disks_pairs(found[0][:, 0, :], found[1])
-            posts = [sorted(p) for p in post_each(i, cells, specs)]
-            owner = np.repeat(np.arange(len(posts)), [len(p) for p in posts])
-            return owner, np.fromiter((c for p in posts for c in p), dtype=np.int64, count=len(owner))
+            return set_pairs(post_each(i, cells, specs))
 
         label_cache: dict[tuple[int, int], frozenset] = {}
 
