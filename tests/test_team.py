@@ -385,6 +385,50 @@ def test_k_best_runs_with_the_estimate_cost_the_same(case, count):
 
 
 @settings(max_examples=60, deadline=None)
+@given(line_problems(), st.integers(0, 2**16))
+def test_agent_searches_shared_by_strategies_cost_what_plan_agent_costs(case, seed):
+    """``AgentSearches``, shared by best response and repair under ``auto``: the individual run is plan_agent's
+    cheapest (searched once), and the best responses against fixed neighbours cost what plan_agent's cost, in
+    Dijkstra's order and after the switch to A* (forced by a zero move limit); best response and repair given
+    one shared ``AgentSearches`` return what they return with their own."""
+    import random
+
+    from mitlplan.automata.alternating import FormulaAutomaton
+    from mitlplan.team.individual_runs import AgentSearches
+    from mitlplan.team.synthesis import best_response, plan_agent, reachable_cells, repair
+    from mitlplan.wts.search import Budget
+
+    model, formulas, horizon = case
+    reach = reachable_cells(model, horizon)
+    automata = [FormulaAutomaton(phi, scale=1) for phi in formulas]
+    plain, forced = (AgentSearches(model, automata, horizon=horizon, reach=reach) for _ in range(2))
+    forced.limits = [0] * model.n_agents
+    rng = random.Random(seed)
+    for i, aut in enumerate(automata):
+        expected = plan_agent(model, i, aut, horizon=horizon, reach=reach)
+        for searches in (plain, forced):
+            got = searches.individual(i, Budget(None, None))
+            assert [c for c, _ in got] == [c for c, _ in expected]
+            assert searches.individual(i, Budget(None, None)) is got
+        # fixed neighbours along random runs of their reachable cells (not necessarily valid runs)
+        others = {j: tuple(rng.choice(sorted(reach[j][k])) for k in range(horizon + 1))
+                  for j in range(model.n_agents) if j != i}  # fmt: skip
+        prefer = expected[0][1] if expected else None
+        exact = plan_agent(model, i, aut, horizon=horizon, reach=reach, fixed=others, protect=False, prefer=prefer)
+        for searches in (plain, forced):
+            got = searches.cheapest(i, Budget(None, None), fixed=others, protect=False, prefer=prefer)
+            assert [c for c, _ in got] == [c for c, _ in exact]
+            for _, cells in got:
+                assert holds(formulas[i], TimedWord.finite(_word(model, i, cells)))
+    for strategy in (best_response, repair):
+        alone = strategy(model, automata, horizon=horizon, budget=Budget(None, None), reach=reach)
+        shared = AgentSearches(model, automata, horizon=horizon, reach=reach)
+        best_response(model, automata, horizon=horizon, budget=Budget(None, None), reach=reach, searches=shared)
+        again = strategy(model, automata, horizon=horizon, budget=Budget(None, None), reach=reach, searches=shared)
+        assert (again.run, again.proven_infeasible) == (alone.run, alone.proven_infeasible)
+
+
+@settings(max_examples=60, deadline=None)
 @given(line_problems())
 def test_both_centralized_searches_are_complete_and_optimal(case):
     """The batched search (numpy, default) and the node-by-node A* find the brute-force optimum, or prove that none

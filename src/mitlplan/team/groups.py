@@ -18,7 +18,7 @@ from ..automata.alternating import FormulaAutomaton
 from ..errors import SearchBudgetExceeded
 from ..logic import ast
 from ..wts.search import Budget
-from .synthesis import SynthesisOutcome, TeamModel, _joint, consistency_violations, plan_agent, reachable_cells
+from .synthesis import SynthesisOutcome, TeamModel, _joint, consistency_violations, reachable_cells
 
 _FOLLOW = "follows"  # the cell of an agent outside the group at step k is (k, its run's cell)
 
@@ -103,7 +103,7 @@ def joint_response(model: TeamModel, automata, group: tuple[int, ...], runs: dic
 
 
 def best_response(model, automata, *, horizon, budget, reach=None, max_rounds=None, joint: bool = True,
-                  max_joint_states: int = 1_000_000) -> SynthesisOutcome:  # fmt: skip
+                  max_joint_states: int = 1_000_000, searches=None) -> SynthesisOutcome:  # fmt: skip
     """Beyond the paper: every agent re-plans against its neighbours' current runs until nothing changes.
 
     Start from each agent's individual run (neighbours over-approximated); then, agent after agent, replace its run
@@ -134,6 +134,10 @@ def best_response(model, automata, *, horizon, budget, reach=None, max_rounds=No
     max_joint_states : int, optional
         Most product states for all the joint re-plans together (at most 200,000 each, and at most a quarter of
         what is left of ``budget``'s states at the start); past it, agents are re-planned alone only.
+    searches : AgentSearches, optional
+        The agents' searches shared with other strategies on the same model, automata, horizon and reachable sets
+        (:class:`mitlplan.team.individual_runs.AgentSearches`; default: new ones). Each agent's searches run in
+        Dijkstra's order until one of them runs long, then in A* order with its exact cost-to-go.
 
     Returns
     -------
@@ -151,31 +155,17 @@ def best_response(model, automata, *, horizon, budget, reach=None, max_rounds=No
     ((0, 3), (1, 3), (2, 3), (3, 3))
     """
     n = model.n_agents
-    reach = reach if reach is not None else reachable_cells(model, horizon, budget=budget)
     max_rounds = 4 * n if max_rounds is None else max_rounds
     runs: dict[int, tuple] = {}
-    # imported here, as centralized above: both import synthesis, which imports this module
-    from .centralized import _cost_to_go
-    from .individual_runs import _PLAIN_MOVES
+    if searches is None:
+        reach = reach if reach is not None else reachable_cells(model, horizon, budget=budget)
+        # imported here, as centralized above: that module imports synthesis, which imports this one
+        from .individual_runs import AgentSearches
 
-    estimates: dict = {}
-    moves = [_PLAIN_MOVES * sum(len(cells) for cells in reach[a]) for a in range(n)]  # a long search, per agent
-
-    def respond(a: int, **options):
-        """Agent ``a``'s cheapest run: in Dijkstra's order, or, once a search of ``a`` has run long, in A* order
-        with its exact cost-to-go alone (neighbours anywhere they can be: a consistent lower bound also against
-        their actual runs, whose cells are among those)."""
-        if a not in estimates:
-            found = plan_agent(model, a, automata[a], horizon=horizon, reach=reach, budget=budget,
-                               give_up_after=moves[a], **options)
-            if found is not None:
-                return found
-            estimates[a] = _cost_to_go(model, a, automata[a], horizon=horizon, reach=reach, budget=budget)
-        return plan_agent(model, a, automata[a], horizon=horizon, reach=reach, budget=budget, estimate=estimates[a],
-                          **options)  # fmt: skip
+        searches = AgentSearches(model, automata, horizon=horizon, reach=reach)
 
     for a in range(n):
-        found = respond(a)
+        found = searches.individual(a, budget)
         if not found:
             return SynthesisOutcome(None, "best response iteration", proven_infeasible=True, stats={"rounds": 0})
         runs[a] = found[0][1]
@@ -190,7 +180,8 @@ def best_response(model, automata, *, horizon, budget, reach=None, max_rounds=No
         stuck = []  # agents without a best response this round
         for a in range(n):
             others = {b: runs[b] for b in range(n) if b != a}
-            found = respond(a, fixed=others, protect=False, prefer=runs[a])
+            # (every neighbour fixed: the cost-to-go alone, neighbours anywhere they can be, stays a lower bound)
+            found = searches.cheapest(a, budget, fixed=others, protect=False, prefer=runs[a])
             stats["replans"] += 1
             if not found:
                 stuck.append(a)

@@ -90,16 +90,9 @@ def paper_steps(model, automata, *, horizon, budget, runs_per_agent=20, max_comb
     ('paper steps 1-3 (individual runs, consistency check)', (0, 1, 2, 3))
     """
     reach = reach if reach is not None else reachable_cells(model, horizon, budget=budget)
-    lists = []
-    for i, aut in enumerate(automata):
-        moves = _PLAIN_MOVES * sum(len(cells) for cells in reach[i])
-        runs = plan_agent(model, i, aut, horizon=horizon, reach=reach, count=runs_per_agent, budget=budget,
-                          give_up_after=moves)  # fmt: skip
-        if runs is None:  # a long enumeration: again in A* order with the agent's exact cost-to-go
-            estimate = _cost_to_go(model, i, aut, horizon=horizon, reach=reach, budget=budget)
-            runs = plan_agent(model, i, aut, horizon=horizon, reach=reach, count=runs_per_agent, budget=budget,
-                              estimate=estimate)  # fmt: skip
-        lists.append(runs)
+    # a long enumeration restarts in A* order with the agent's exact cost-to-go (AgentSearches.cheapest)
+    searches = AgentSearches(model, automata, horizon=horizon, reach=reach)
+    lists = [searches.cheapest(i, budget, count=runs_per_agent) for i in range(len(automata))]
     stats = {"runs_per_agent": [len(lst) for lst in lists], "combinations_checked": 0}
     for idx in _combinations_by_cost(lists, max_combinations):
         stats["combinations_checked"] += 1
@@ -117,3 +110,57 @@ def paper_steps(model, automata, *, horizon, budget, runs_per_agent=20, max_comb
 # restarts in A* order: long enumerations over large over-approximated Posts (the paper's example) gain, short
 # ones (most agents) do not pay for the estimate
 _PLAIN_MOVES = 20
+
+
+class AgentSearches:
+    """Each agent's cheapest runs (:func:`~mitlplan.team.synthesis.plan_agent`, one run) for one model, its
+    automata, horizon and reachable sets, with what the strategies of one synthesis can share.
+
+    * :meth:`individual`: the agent's individual run of step 1 (its neighbours anywhere in their reachable cells),
+      searched once. Best response starts from it; consistency repair proves infeasibility with it and falls back
+      on it; ``auto`` runs the two one after the other on the same model.
+    * :meth:`cheapest`: a search in Dijkstra's order until one of the agent's searches has generated more than
+      ``_PLAIN_MOVES`` moves per reachable (cell, step); from then on in A* order, with the agent's exact
+      cost-to-go alone (:func:`mitlplan.team.centralized._cost_to_go`, computed once) as the estimate. Both orders
+      give the same (optimal) cost; among runs of equal cost they may return different ones. The estimate is a
+      lower bound when every neighbour is fixed or none is (see ``plan_agent``): every caller asks one of the two.
+
+    Examples
+    --------
+    >>> line = lambda i, c, specs: frozenset(x for x in (c - 1, c, c + 1) if 0 <= x <= 3)
+    >>> goal = lambda i, c: frozenset({"goal"}) if c == 3 else frozenset()
+    >>> model = TeamModel(("a", "b"), ((1,), (0,)), (0, 3), Fraction(1), line, goal)
+    >>> from mitlplan import parse_mitl
+    >>> automata = [FormulaAutomaton(parse_mitl(f), scale=1) for f in ("F[0,3] goal", "G goal")]
+    >>> searches = AgentSearches(model, automata, horizon=3, reach=reachable_cells(model, 3))
+    >>> searches.individual(0, Budget(None, None))
+    [(3, (0, 1, 2, 3))]
+    >>> searches.individual(0, Budget(None, None)) is searches.individual(0, Budget(None, None))
+    True
+    """
+
+    def __init__(self, model: TeamModel, automata, *, horizon: int, reach: list) -> None:
+        self.model, self.automata, self.horizon, self.reach = model, automata, horizon, reach
+        self.limits = [_PLAIN_MOVES * sum(len(cells) for cells in reach[a]) for a in range(model.n_agents)]
+        self.estimates: dict = {}  # agent -> its cost-to-go, once one of its searches ran long
+        self.runs: dict = {}  # agent -> its individual run(s), as plan_agent returns them
+
+    def cheapest(self, a: int, budget: Budget, **options) -> list[tuple[int, tuple]]:
+        """``plan_agent(model, a, ..., **options)``: ``[(cost, cells), ...]`` (one run unless ``count`` is given),
+        ``[]`` when there is none."""
+        model, automaton = self.model, self.automata[a]
+        if a not in self.estimates:
+            found = plan_agent(model, a, automaton, horizon=self.horizon, reach=self.reach, budget=budget,
+                               give_up_after=self.limits[a], **options)  # fmt: skip
+            if found is not None:
+                return found
+            self.estimates[a] = _cost_to_go(model, a, automaton, horizon=self.horizon, reach=self.reach,
+                                            budget=budget)  # fmt: skip
+        return plan_agent(model, a, automaton, horizon=self.horizon, reach=self.reach, budget=budget,
+                          estimate=self.estimates[a], **options)  # fmt: skip
+
+    def individual(self, a: int, budget: Budget) -> list[tuple[int, tuple]]:
+        """Agent ``a``'s individual run of step 1 (neighbours over-approximated), searched once; ``[]``: none."""
+        if a not in self.runs:
+            self.runs[a] = self.cheapest(a, budget)
+        return self.runs[a]

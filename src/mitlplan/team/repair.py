@@ -47,7 +47,6 @@ from .synthesis import (
     _joint,
     _sorted_cells,
     consistency_violations,
-    plan_agent,
     reachable_cells,
 )
 
@@ -155,7 +154,8 @@ def _replan(model: TeamModel, a: int, automaton: FormulaAutomaton, runs: dict[in
     return tuple(reversed(cells))
 
 
-def repair(model, automata, *, horizon, budget, reach=None, max_rounds=None, seconds=None) -> SynthesisOutcome:
+def repair(model, automata, *, horizon, budget, reach=None, max_rounds=None, seconds=None,
+           searches=None) -> SynthesisOutcome:
     """Beyond the paper: consistency repair by weighted local search (the module docstring).
 
     Parameters
@@ -177,6 +177,10 @@ def repair(model, automata, *, horizon, budget, reach=None, max_rounds=None, sec
     seconds : float, optional
         Stop without a plan once this many seconds have passed, checked between rounds (``budget``'s time limit is
         checked within them, and raises).
+    searches : AgentSearches, optional
+        The agents' searches shared with other strategies on the same model, automata, horizon and reachable sets
+        (:class:`mitlplan.team.individual_runs.AgentSearches`: the individual runs and best responses of steps 1
+        and 3 below; default: new ones).
 
     Returns
     -------
@@ -198,10 +202,14 @@ def repair(model, automata, *, horizon, budget, reach=None, max_rounds=None, sec
     t0 = time.perf_counter()
     n = model.n_agents
     reach = reach if reach is not None else reachable_cells(model, horizon, budget=budget)
+    if searches is None:
+        from .individual_runs import AgentSearches  # (that module imports synthesis, which imports this one)
+
+        searches = AgentSearches(model, automata, horizon=horizon, reach=reach)
     max_rounds = _MAX_ROUNDS if max_rounds is None else max_rounds
     alone = {}
     for a in range(n):
-        found = plan_agent(model, a, automata[a], horizon=horizon, reach=reach, budget=budget)
+        found = searches.individual(a, budget)
         if not found:
             return SynthesisOutcome(None, "consistency repair", proven_infeasible=True, stats={"rounds": 0})
         alone[a] = found[0][1]
@@ -224,8 +232,7 @@ def repair(model, automata, *, horizon, budget, reach=None, max_rounds=None, sec
             if new is None and sides[a] > _WIDEST:  # the widest window has none: the best response or step 1's run
                 stats["fallbacks"] += 1
                 others = {b: runs[b] for b in range(n) if b != a}
-                found = plan_agent(model, a, automata[a], horizon=horizon, fixed=others, reach=reach, budget=budget,
-                                   protect=False)  # fmt: skip
+                found = searches.cheapest(a, budget, fixed=others, protect=False)
                 new = found[0][1] if found else alone[a]
             if new is None:  # no accepting run in the window: keep the current run for now
                 waiting[a] = True

@@ -757,8 +757,10 @@ def _synthesize(model: TeamModel, formulas: Sequence[ast.Formula], *, horizon: i
             log.info("reachable cells over %d steps: %s per agent", horizon, [len(frozenset().union(*r))
                                                                            for r in shared["reach"]])  # fmt: skip
         outcome = None
+        # the agents' individual runs and cost-to-go estimates, shared by best response and repair
+        searches = None if horizon is None else AgentSearches(model, automata, horizon=horizon, reach=shared["reach"])
         if horizon is not None and strategy in ("auto", "best_response"):
-            outcome = run_stage("best_response", best_response, horizon=horizon)
+            outcome = run_stage("best_response", best_response, horizon=horizon, searches=searches)
         if strategy == "auto" and horizon is not None and outcome.run is None and not outcome.proven_infeasible:
             outcome = run_stage("centralized probe", _centralized_probe, horizon=horizon,
                                 max_states=_AUTO_PROBE_STATES, max_seconds=_AUTO_PROBE_SECONDS)  # fmt: skip
@@ -766,7 +768,7 @@ def _synthesize(model: TeamModel, formulas: Sequence[ast.Formula], *, horizon: i
                                                             and not outcome.proven_infeasible)):  # fmt: skip
             # under auto, at most _AUTO_REPAIR_SECONDS and half of the time left (for the others)
             seconds = budget.seconds_part(0.5, at_most=_AUTO_REPAIR_SECONDS) if strategy == "auto" else None
-            outcome = run_stage("repair", repair, horizon=horizon, seconds=seconds)
+            outcome = run_stage("repair", repair, horizon=horizon, seconds=seconds, searches=searches)
         if horizon is not None and (strategy == "prioritized" or (strategy == "auto" and outcome.run is None
                                                                  and not outcome.proven_infeasible)):  # fmt: skip
             outcome = run_stage("prioritized", prioritized, horizon=horizon)
@@ -817,7 +819,7 @@ def _agents_alone(model, automata, **options) -> SynthesisOutcome:
 # the names above
 from .centralized import _JointProduct, centralized  # noqa: E402, F401
 from .groups import best_response, joint_response  # noqa: E402, F401 - re-exported
-from .individual_runs import paper_steps  # noqa: E402, F401 - re-exported
+from .individual_runs import AgentSearches, paper_steps  # noqa: E402, F401 - re-exported
 from .lasso import prefix_and_loop  # noqa: E402
 from .prioritized import prioritized  # noqa: E402, F401 - re-exported
 from .repair import repair  # noqa: E402
