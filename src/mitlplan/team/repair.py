@@ -63,7 +63,7 @@ class _Penalties:
     def __init__(self, model: TeamModel, horizon: int) -> None:
         self.model = model
         self.weight = [[1.0] * horizon for _ in range(model.n_agents)]
-        self._unweighted = lru_cache(maxsize=1 << 20)(self._unweighted_of)
+        self.unweighted = lru_cache(maxsize=1 << 20)(self._unweighted_of)  # (i, cell, specs, target) -> penalty / w
 
     def _unweighted_of(self, i: int, cell, specs: tuple, target) -> float:
         if target in self.model.post(i, cell, specs):
@@ -75,7 +75,7 @@ class _Penalties:
         """Agent ``i``'s move to ``target`` at step ``k`` with the agents in ``cells_k``: 0 when it is in
         ``Post_i``, else ``w (c + miss)``."""
         specs = tuple(cells_k[j] for j in self.model.neighbors[i])
-        return self._unweighted(i, cells_k[i], specs, target) * self.weight[i][k]
+        return self.unweighted(i, cells_k[i], specs, target) * self.weight[i][k]
 
 
 def _drift_runs(model: TeamModel, horizon: int) -> dict[int, tuple]:
@@ -96,17 +96,35 @@ def _replan(model: TeamModel, a: int, automaton: FormulaAutomaton, runs: dict[in
     current = runs[a]
     cells_at = [[runs[j][k] for j in range(n)] for k in range(horizon + 1)]
     neighbours = model.neighbors[a]
-    node_weights: dict = {}
+    node_weights: list[dict] = [{} for _ in range(horizon + 1)]  # per step: cell -> node_weight(k, cell)
+    labels: dict = {}  # cell -> agent a's label there
 
     def node_weight(k: int, cell) -> float:  # the neighbours' moves out of step k with agent a at cell
         if k >= horizon or not neighbours:
             return 0.0
-        found = node_weights.get((k, cell))
+        found = node_weights[k].get(cell)
         if found is None:
             here = list(cells_at[k])
             here[a] = cell
-            found = node_weights[(k, cell)] = sum(penalties.of(j, k, here, runs[j][k + 1]) for j in neighbours)
+            found = node_weights[k][cell] = sum(penalties.of(j, k, here, runs[j][k + 1]) for j in neighbours)
         return found
+
+    def moves_of(cell, k: int, exact: frozenset, candidates, specs: tuple) -> list[tuple]:
+        """``(target, penalty, off the current run, label)`` per candidate target of ``cell`` at step ``k``: agent
+        a's own move (``penalties.of``: 0 inside ``Post_a`` for the neighbours' cells), then the neighbours' moves
+        out of step ``k + 1`` with ``a`` at the target."""
+        weight, unweighted = penalties.weight[a][k], penalties.unweighted
+        later, here_next, out = node_weights[k + 1], current[k + 1], []
+        for t in _sorted_cells(candidates):
+            w = later.get(t)
+            if w is None:
+                w = node_weight(k + 1, t)
+            label = labels.get(t)
+            if label is None:
+                label = labels[t] = model.label(a, t)
+            own = 0.0 if t in exact else unweighted(a, cell, specs, t) * weight
+            out.append((t, own + w, 0 if t == here_next else 1, label))
+        return out
 
     near_of = lru_cache(maxsize=None)(geometry.near) if geometry is not None else None
     allowed = [None] * (horizon + 1)  # per step, the cells within ``sides`` of the current run (with geometry)
@@ -122,20 +140,20 @@ def _replan(model: TeamModel, a: int, automaton: FormulaAutomaton, runs: dict[in
         wide = tuple(reach[j][k] for j in neighbours)
         nxt: dict = {}
         moves: dict = {}
+        steps: dict = {}  # (configuration, label) -> the automaton's successors
         for (cell, config), (cost, _) in layer.items():
             targets = moves.get(cell)
             if targets is None:
                 exact = model.post(a, cell, specs)
                 near = model.post(a, cell, wide) if geometry is None else near_of(exact)
-                here = list(cells_at[k])
-                here[a] = cell
                 candidates = exact | near if geometry is None else (exact | near) & allowed[k + 1]
-                targets = moves[cell] = [
-                    (t, penalties.of(a, k, here, t) + node_weight(k + 1, t), 0 if t == current[k + 1] else 1)
-                    for t in _sorted_cells(candidates)]  # fmt: skip
+                targets = moves[cell] = moves_of(cell, k, exact, candidates, specs)
             task = 0 if automaton.is_final(config) else 1
-            for target, penalty, off in targets:
-                for successor in automaton.successors(config, delay, model.label(a, target)):
+            for target, penalty, off, label in targets:
+                successors = steps.get((config, label))
+                if successors is None:
+                    successors = steps[(config, label)] = automaton.successors(config, delay, label)
+                for successor in successors:
                     new = (cost[0] + penalty, cost[1] + task, cost[2] + off)
                     key = (target, successor)
                     old = nxt.get(key)
