@@ -241,6 +241,32 @@ def test_cells_on_segment_include_cells_touched_from_either_side(p, q):
     assert set(grid.cells_on_segment(p, q)) == expected == set(grid.cells_on_segment(q, p))
 
 
+@given(st.lists(st.tuples(st.floats(-10.5, 10.5), st.floats(-10.5, 10.5), st.floats(-0.6, 0.6),
+                          st.floats(-0.6, 0.6)), min_size=1, max_size=40))  # fmt: skip
+def test_short_segments_inside_one_box_as_the_general_walk_finds_them(dec, segments):
+    """``cells_on_segment``'s shortcut for a segment well inside one uncut box gives the general walk's answer, on
+    the fixture's cells (cut pieces along the regions, boxes of side 0.919) and on segments leaving the workspace,
+    crossing box sides or lying on them."""
+    side = dec.h[0]
+    for x, y, dx, dy in segments:
+        for p, q in (((x, y), (x + dx, y + dy)), ((x, y), (x, y)),
+                     ((round(x / side) * side, y), (round(x / side) * side, y + dy))):  # on a grid line
+            expected = _walk_without_shortcut(dec, p, q)
+            assert dec.cells_on_segment(p, q) == expected
+            line = shapely.LineString([p, q]) if p != q else shapely.Point(p)
+            if abs(p[0]) < 9.9 and abs(p[1]) < 9.9 and abs(q[0]) < 9.9 and abs(q[1]) < 9.9:
+                assert set(expected) <= {c.id for c in dec.cells if c.geometry.buffer(1e-9).intersects(line)}
+
+
+def _walk_without_shortcut(dec, p, q):
+    shortcut = type(dec)._inside_one_box
+    try:
+        type(dec)._inside_one_box = lambda self, a, b: None
+        return dec.cells_on_segment(p, q)
+    finally:
+        type(dec)._inside_one_box = shortcut
+
+
 def test_n_dimensional_boxes():
     d = decompose(Box((0, 1), (0, 1), (0, 1)), [Region(Box((0.1, 0.55), (0, 1), (0, 0.3)), "a")], cell_size=0.25)
     vol = sum(np.prod([hi - lo for lo, hi in c.bounds]) for c in d.cells)

@@ -235,3 +235,32 @@ def test_a_neighbour_named_twice_with_different_cells_is_refused():
         post(dec, named, "b", 1, {"a": 0, 0: 2, "c": 3}, lam=0.5, dt="0.1")
     assert post(dec, named, "b", 1, {"a": 0, 0: 0, "c": 3}, lam=0.5, dt="0.1") == post(
         dec, named, "b", 1, {"a": 0, "c": 3}, lam=0.5, dt="0.1")  # fmt: skip
+
+
+@settings(max_examples=300, deadline=None)
+@given(st.lists(st.floats(-5, 5), min_size=2, max_size=3), st.lists(st.floats(0.01, 2), min_size=3, max_size=3),
+       st.lists(st.floats(-7, 7), min_size=3, max_size=3), st.floats(0.001, 6))  # fmt: skip
+def test_box_landing_is_the_deepest_point_of_the_vector_formula(lo, sides, centre, r):
+    """The box landing's search (scalar arithmetic per axis) scores every point as the vector formula does:
+    ``min(depth in the box, r - |p - c|)`` along the segment from the box point nearest to the centre to the box
+    centre, the same golden-section steps, hence the same point and margin; the margin is positive exactly when
+    the box meets the open ball (up to the search's resolution)."""
+    from mitlplan.abstraction.landing import _box_landing, _ternary_max
+
+    lo = np.array(lo)
+    hi = lo + np.array(sides[: len(lo)])
+    c = np.array(centre[: len(lo)])
+    q, m = np.clip(c, lo, hi), (lo + hi) / 2
+
+    def score(t: float) -> float:
+        p = q + t * (m - q)
+        return min(float(np.min(np.minimum(p - lo, hi - p))), r - float(np.linalg.norm(p - c)))
+
+    t = _ternary_max(score)
+    point, margin = _box_landing(lo, hi, c, r)
+    assert np.allclose(point, q + t * (m - q), rtol=0, atol=1e-12) and abs(margin - score(t)) <= 1e-12
+    gap = float(np.linalg.norm(q - c))  # distance from the centre to the box
+    if gap < r - 1e-9:
+        assert margin > 0 and np.all(point > lo) and np.all(point < hi) and np.linalg.norm(point - c) < r
+    elif gap > r:
+        assert margin < 0

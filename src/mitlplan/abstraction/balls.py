@@ -392,6 +392,24 @@ class BallQueries:
         """:meth:`_cells_in_disk` over a window of many boxes, vectorised (``r`` already reduced by the margin)."""
         return self._disks_union(np.array([[cx, cy]]), r, i0, i1, j0, j1)
 
+    def _inside_one_box(self, a: list, b: list) -> int | None:
+        """The cell of the grid box whose interior holds the segment ``[a, b]`` a millionth of a side away from its
+        boundary, when that box is one uncut cell; else None (then no other box's closure meets the segment)."""
+        index = 0
+        for axis, (x, y) in enumerate(zip(a, b, strict=True)):
+            low, side, count = self.lo[axis], self.h[axis], self.shape[axis]
+            k = math.floor((min(x, y) - low) / side)
+            if not 0 <= k < count:
+                return None
+            margin = 1e-6 * side
+            if not (min(x, y) > low + k * side + margin and max(x, y) < low + (k + 1) * side - margin):
+                return None
+            index = index * count + k  # row-major, as np.ravel_multi_index
+        if int(self.box_count[index]) != 1:
+            return None
+        cell = int(self.box_start[index])
+        return None if cell in self.pieces else cell
+
     def cells_on_segment(self, p: Sequence[float], q: Sequence[float]) -> tuple[int, ...]:
         """The cells whose closure meets the segment ``[p, q]``, in the order the segment reaches them.
 
@@ -413,6 +431,9 @@ class BallQueries:
         """
         a = np.asarray(p, dtype=float).reshape(self.dim)
         b = np.asarray(q, dtype=float).reshape(self.dim)
+        inside = self._inside_one_box(a.tolist(), b.tolist())
+        if inside is not None:  # a short segment well inside one whole box (most steps of a simulated path)
+            return (inside,)
         d = b - a
         lo, h = np.array(self.lo), np.array(self.h)
         # boxes whose closure touches the segment from below count too: widen the floor's range by a hair

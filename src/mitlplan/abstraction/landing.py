@@ -46,10 +46,17 @@ def _box_landing(lo: np.ndarray, hi: np.ndarray, c: np.ndarray, r: float) -> tup
     """
     q = np.clip(c, lo, hi)
     m = (lo + hi) / 2
+    # per axis (start, direction, lo, hi, centre) as Python floats: the search calls score 200 times
+    as_floats = [np.asarray(v, dtype=float).tolist() for v in (q, m - q, lo, hi, c)]
+    axes = list(zip(*as_floats, strict=True))
 
     def score(t: float) -> float:
-        p = q + t * (m - q)
-        return min(float(np.min(np.minimum(p - lo, hi - p))), r - float(np.linalg.norm(p - c)))
+        depth, square = math.inf, 0.0
+        for start, direction, low, high, centre in axes:
+            x = start + t * direction
+            depth = min(depth, x - low, high - x)
+            square += (x - centre) * (x - centre)
+        return min(depth, r - math.sqrt(square))
 
     t = _ternary_max(score)
     return q + t * (m - q), score(t)
