@@ -140,25 +140,31 @@ def _replan(model: TeamModel, a: int, automaton: FormulaAutomaton, runs: dict[in
         wide = tuple(reach[j][k] for j in neighbours)
         nxt: dict = {}
         moves: dict = {}
-        steps: dict = {}  # (configuration, label) -> the automaton's successors
-        for (cell, config), (cost, _) in layer.items():
+        steps: dict = {}  # configuration -> {label: the automaton's successors}
+        for node, (cost, _) in layer.items():
+            cell, config = node
             targets = moves.get(cell)
             if targets is None:
                 exact = model.post(a, cell, specs)
                 near = model.post(a, cell, wide) if geometry is None else near_of(exact)
                 candidates = exact | near if geometry is None else (exact | near) & allowed[k + 1]
                 targets = moves[cell] = moves_of(cell, k, exact, candidates, specs)
-            task = 0 if automaton.is_final(config) else 1
+            penalty_so_far, task, off_so_far = cost
+            if not automaton.is_final(config):
+                task += 1
+            by_label = steps.get(config)
+            if by_label is None:
+                by_label = steps[config] = {}
             for target, penalty, off, label in targets:
-                successors = steps.get((config, label))
+                successors = by_label.get(label)
                 if successors is None:
-                    successors = steps[(config, label)] = automaton.successors(config, delay, label)
+                    successors = by_label[label] = automaton.successors(config, delay, label)
                 for successor in successors:
-                    new = (cost[0] + penalty, cost[1] + task, cost[2] + off)
+                    new = (penalty_so_far + penalty, task, off_so_far + off)
                     key = (target, successor)
                     old = nxt.get(key)
                     if old is None or new < old[0]:
-                        nxt[key] = (new, (cell, config))
+                        nxt[key] = (new, node)
         layers.append(nxt)
         layer = nxt
     finals = [(cost, key) for key, (cost, _) in layer.items() if automaton.is_final(key[1])]
