@@ -123,7 +123,9 @@ class AgentSearches:
       ``_PLAIN_MOVES`` moves per reachable (cell, step); from then on in A* order, with the agent's exact
       cost-to-go alone (:func:`mitlplan.team.centralized._cost_to_go`, computed once) as the estimate. Both orders
       give the same (optimal) cost; among runs of equal cost they may return different ones. The estimate is a
-      lower bound when every neighbour is fixed or none is (see ``plan_agent``): every caller asks one of the two.
+      lower bound when no neighbour is fixed, or every one is and their runs stay in their reachable cells (see
+      ``plan_agent``); best response asks only these (its runs are runs of the model), repair's re-plans against
+      runs that may leave them call ``plan_agent`` directly.
 
     Examples
     --------

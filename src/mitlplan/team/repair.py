@@ -47,6 +47,7 @@ from .synthesis import (
     _joint,
     _sorted_cells,
     consistency_violations,
+    plan_agent,
     reachable_cells,
 )
 
@@ -203,8 +204,8 @@ def repair(model, automata, *, horizon, budget, reach=None, max_rounds=None, sec
         checked within them, and raises).
     searches : AgentSearches, optional
         The agents' searches shared with other strategies on the same model, automata, horizon and reachable sets
-        (:class:`mitlplan.team.individual_runs.AgentSearches`: the individual runs and best responses of steps 1
-        and 3 below; default: new ones).
+        (:class:`mitlplan.team.individual_runs.AgentSearches`: the individual runs of step 1 below; default: new
+        ones).
 
     Returns
     -------
@@ -256,7 +257,10 @@ def repair(model, automata, *, horizon, budget, reach=None, max_rounds=None, sec
             if new is None and sides[a] > _WIDEST:  # the widest window has none: the best response or step 1's run
                 stats["fallbacks"] += 1
                 others = {b: runs[b] for b in range(n) if b != a}
-                found = searches.cheapest(a, budget, fixed=others, protect=False)
+                # in Dijkstra's order: the others' runs may have left their reachable cells (moves next to Post),
+                # where the cost-to-go estimate of searches.cheapest's A* is no lower bound
+                found = plan_agent(model, a, automata[a], horizon=horizon, fixed=others, reach=reach, budget=budget,
+                                   protect=False)  # fmt: skip
                 new = found[0][1] if found else alone[a]
             if new is None:  # no accepting run in the window: keep the current run for now
                 waiting[a] = True
