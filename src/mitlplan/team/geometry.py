@@ -57,6 +57,7 @@ class PostGeometry:
 
     def centre_of_post(self, cell, specs: tuple) -> tuple[tuple[float, ...], float]:
         """``Post_i``'s ball for neighbours in the cells ``specs``: ``(centre, radius)``."""
+        specs = tuple(specs)  # (a key of the cache)
         found = self._posts.get((cell, specs))
         if found is None:
             a, b, radius = self.coefficients(len(specs))
