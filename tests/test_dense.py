@@ -226,3 +226,30 @@ def test_deadline_check_with_mixed_durations():
     expected = "F[0,1.5) goal: no state satisfying goal is reachable by time 1.5"
     assert missed_deadline(T, parse_mitl("F[0,1.5) goal")) == expected
     assert missed_deadline(T, parse_mitl("F[0,1.4] goal")) is not None
+
+
+@settings(PROFILE, max_examples=2 * PROFILE.max_examples)
+@given(st.one_of(systems(), small_wts()), formulas(), st.randoms(use_true_random=False))
+def test_a_walk_reads_every_edge_as_edge_and_node_do(T, phi, rng):
+    """``DenseProduct.walk`` (the lasso's edges found at once) gives the nodes, weights and actions that ``node`` and
+    ``edge`` give one at a time, on random walks along stored edges (parallel transitions included)."""
+    product = _product(T, phi)
+    built = dense.build_dense_product(T, product)
+    assert not isinstance(built, str)
+    g = built.graph
+    for _ in range(3 if len(built.initial) else 0):  # (no initial node: the formula fails at every start)
+        ids = [int(rng.choice(built.initial.tolist()))]
+        for _ in range(rng.randint(0, 6)):
+            row = g.indices[g.indptr[ids[-1]] : g.indptr[ids[-1] + 1]].tolist()
+            if not row:
+                break
+            ids.append(rng.choice(row))
+        row = g.indices[g.indptr[ids[-1]] : g.indptr[ids[-1] + 1]].tolist()
+        if not row:
+            continue
+        closing_to = rng.choice(row)
+        path, closing = built.walk(ids, closing_to)
+        expected = [(built.node(ids[0]), 0, None)]
+        expected += [(built.node(v), *built.edge(u, v)) for u, v in zip(ids, ids[1:], strict=False)]
+        assert path == expected
+        assert closing == (built.node(closing_to), *built.edge(ids[-1], closing_to))

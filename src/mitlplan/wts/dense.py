@@ -90,6 +90,27 @@ class DenseProduct:
         t = self.transition[k]
         return int(self.ticks[t]), self.wts.transitions[t].action
 
+    def walk(self, ids: list[int], closing_to: int) -> tuple[list, tuple]:
+        """The product path through the nodes ``ids`` (stored edges between consecutive ones) and its closing edge
+        ``ids[-1] -> closing_to``, in the format of :func:`mitlplan.wts.search.lasso_search`: ``([(node, weight in
+        ticks, action), ...], (node, weight, action))``, every edge found at once (as :meth:`edge` finds one)."""
+        g = self.graph
+        us = np.asarray(ids, dtype=np.int64)
+        vs = np.append(us[1:], closing_to)
+        lo, counts = g.indptr[us], g.indptr[us + 1] - g.indptr[us]
+        width = int(counts.max()) if len(counts) else 0
+        slots = lo[:, None] + np.arange(width)[None, :]
+        found = (g.indices[np.minimum(slots, len(g.indices) - 1)] == vs[:, None]) & (np.arange(width) < counts[:, None])
+        if not found.any(axis=1).all():
+            raise KeyError("a path step is not a stored edge")  # pragma: no cover - paths only use stored edges
+        t = self.transition[slots[np.arange(len(us)), np.argmax(found, axis=1)]]
+        weights, actions = self.ticks[t].tolist(), [self.wts.transitions[k].action for k in t.tolist()]
+        s, q = np.divmod(self.ids[np.append(us, closing_to)], self.Q)  # compact ids -> index(s) * Q + q
+        states, configs = self.wts.states, self.automaton_states
+        nodes = [(states[a], *configs[b]) for a, b in zip(s.tolist(), q.tolist(), strict=True)]
+        path = [(nodes[0], 0, None)] + [(nodes[m + 1], weights[m], actions[m]) for m in range(len(us) - 1)]
+        return path, (nodes[-1], weights[-1], actions[-1])
+
 
 def build_dense_product(wts: WTS, product, *, max_automaton_states: int = MAX_AUTOMATON_STATES,
                         max_nodes: int = MAX_NODES, max_edges: int = MAX_EDGES) -> DenseProduct | str:  # fmt: skip
@@ -326,13 +347,8 @@ def dense_lasso_search(dense: DenseProduct, budget, *, min_weight: int = 1) -> t
                      limit=_cost - dist[a])  # fmt: skip
     prefix_ids = _walk(pred, int(a), None)
     loop_ids = [int(nodes[k]) for k in _walk(pa, int(np.searchsorted(nodes, last)), int(np.searchsorted(nodes, a)))]
-    ids = prefix_ids + loop_ids[1:]
-    path = [(dense.node(ids[0]), 0, None)]
-    for u, v in zip(ids, ids[1:], strict=False):
-        w, action = dense.edge(u, v)
-        path.append((dense.node(v), w, action))
-    w, action = dense.edge(int(last), int(a))
-    return path, len(prefix_ids) - 1, (dense.node(int(a)), w, action)
+    path, closing = dense.walk(prefix_ids + loop_ids[1:], int(a))
+    return path, len(prefix_ids) - 1, closing
 
 
 def _report(budget, stage: str) -> None:
