@@ -124,8 +124,10 @@ class AgentSearches:
       cost-to-go alone (:func:`mitlplan.team.centralized._cost_to_go`, computed once) as the estimate. Both orders
       give the same (optimal) cost; among runs of equal cost they may return different ones. The estimate is a
       lower bound when no neighbour is fixed, or every one is and their runs stay in their reachable cells (see
-      ``plan_agent``); best response asks only these (its runs are runs of the model), repair's re-plans against
-      runs that may leave them call ``plan_agent`` directly.
+      ``plan_agent``). Best response asks only these: its runs stay in the reachable cells (by induction: each
+      best response moves within ``Post`` for its neighbours' actual cells, which lie in their reachable cells,
+      and ``Post`` for cells within sets lies within ``Post`` for the sets); repair's re-plans, whose runs may move
+      next to ``Post`` and leave them, call ``plan_agent`` directly.
 
     Examples
     --------
