@@ -34,7 +34,7 @@ class PostGeometry:
         self.side = float(max(decomposition.h))  # the largest grid box side
         self._centres: dict = {}
         self._boxes: dict = {}
-        self._posts: dict = {}  # (cell, neighbour cells) -> Post's ball
+        self._ball = lru_cache(maxsize=1 << 20)(self._ball_of)  # (cell, neighbour cells) -> Post's ball
         self.adjacent = lru_cache(maxsize=1 << 16)(decomposition.neighbors)  # cells sharing a side or a corner
 
     def __repr__(self) -> str:
@@ -57,14 +57,12 @@ class PostGeometry:
 
     def centre_of_post(self, cell, specs: tuple) -> tuple[tuple[float, ...], float]:
         """``Post_i``'s ball for neighbours in the cells ``specs``: ``(centre, radius)``."""
-        specs = tuple(specs)  # (a key of the cache)
-        found = self._posts.get((cell, specs))
-        if found is None:
-            a, b, radius = self.coefficients(len(specs))
-            others = [self.centre(j) for j in specs]
-            centre = tuple(a * x + b * sum(o[d] for o in others) for d, x in enumerate(self.centre(cell)))
-            found = self._posts[(cell, specs)] = (centre, radius)
-        return found
+        return self._ball(cell, tuple(specs))
+
+    def _ball_of(self, cell, specs: tuple) -> tuple[tuple[float, ...], float]:
+        a, b, radius = self.coefficients(len(specs))
+        others = [self.centre(j) for j in specs]
+        return tuple(a * x + b * sum(o[d] for o in others) for d, x in enumerate(self.centre(cell))), radius
 
     def drift(self, cell, specs: tuple):
         """The cell of ``Post_i``'s ball centre (where the agent goes with no input), or None outside."""
