@@ -6,6 +6,7 @@ from __future__ import annotations
 import warnings
 from fractions import Fraction
 
+import numpy as np
 import pytest
 from hypothesis import given, settings
 from hypothesis import strategies as st
@@ -232,7 +233,8 @@ def test_deadline_check_with_mixed_durations():
 @given(st.one_of(systems(), small_wts()), formulas(), st.randoms(use_true_random=False))
 def test_a_walk_reads_every_edge_as_edge_and_node_do(T, phi, rng):
     """``DenseProduct.walk`` (the lasso's edges found at once) gives the nodes, weights and actions that ``node`` and
-    ``edge`` give one at a time, on random walks along stored edges (parallel transitions included)."""
+    a one-edge reading of the CSR rows (``_edge``) give one at a time, on random walks along stored edges
+    (parallel transitions included)."""
     product = _product(T, phi)
     built = dense.build_dense_product(T, product)
     assert not isinstance(built, str)
@@ -250,6 +252,16 @@ def test_a_walk_reads_every_edge_as_edge_and_node_do(T, phi, rng):
         closing_to = rng.choice(row)
         path, closing = built.walk(ids, closing_to)
         expected = [(built.node(ids[0]), 0, None)]
-        expected += [(built.node(v), *built.edge(u, v)) for u, v in zip(ids, ids[1:], strict=False)]
+        expected += [(built.node(v), *_edge(built, u, v)) for u, v in zip(ids, ids[1:], strict=False)]
         assert path == expected
-        assert closing == (built.node(closing_to), *built.edge(ids[-1], closing_to))
+        assert closing == (built.node(closing_to), *_edge(built, ids[-1], closing_to))
+
+
+def _edge(built, u: int, v: int) -> tuple:
+    """``(weight in ticks, action)`` of the stored edge ``u -> v``: its CSR position by binary search in row ``u``."""
+    g = built.graph
+    lo, hi = g.indptr[u], g.indptr[u + 1]
+    k = lo + int(np.searchsorted(g.indices[lo:hi], v))
+    assert k < hi and g.indices[k] == v, (u, v)
+    t = built.transition[k]
+    return int(built.ticks[t]), built.wts.transitions[t].action

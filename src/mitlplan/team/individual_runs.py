@@ -113,8 +113,8 @@ _PLAIN_MOVES = 20
 
 
 class AgentSearches:
-    """Each agent's cheapest runs (:func:`~mitlplan.team.synthesis.plan_agent`, one run) for one model, its
-    automata, horizon and reachable sets, with what the strategies of one synthesis can share.
+    """Each agent's cheapest runs (:func:`~mitlplan.team.synthesis.plan_agent`) for one model, its automata,
+    horizon and reachable sets, with what the strategies of one synthesis can share.
 
     * :meth:`individual`: the agent's individual run of step 1 (its neighbours anywhere in their reachable cells),
       searched once. Best response starts from it; consistency repair proves infeasibility with it and falls back

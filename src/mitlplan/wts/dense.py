@@ -80,20 +80,10 @@ class DenseProduct:
         config, owed = self.automaton_states[q]
         return (self.wts.states[s], config, owed)
 
-    def edge(self, u: int, v: int) -> tuple[int, Hashable]:
-        """``(weight in ticks, action)`` of the stored edge ``u -> v``."""
-        g = self.graph
-        lo, hi = g.indptr[u], g.indptr[u + 1]
-        k = lo + int(np.searchsorted(g.indices[lo:hi], v))
-        if k >= hi or g.indices[k] != v:
-            raise KeyError((u, v))  # pragma: no cover - paths only use stored edges
-        t = self.transition[k]
-        return int(self.ticks[t]), self.wts.transitions[t].action
-
     def walk(self, ids: list[int], closing_to: int) -> tuple[list, tuple]:
         """The product path through the nodes ``ids`` (stored edges between consecutive ones) and its closing edge
         ``ids[-1] -> closing_to``, in the format of :func:`mitlplan.wts.search.lasso_search`: ``([(node, weight in
-        ticks, action), ...], (node, weight, action))``, every edge found at once (as :meth:`edge` finds one)."""
+        ticks, action), ...], (node, weight, action))``; the edges' positions in the CSR rows found at once."""
         g = self.graph
         us = np.asarray(ids, dtype=np.int64)
         vs = np.append(us[1:], closing_to)
@@ -105,9 +95,7 @@ class DenseProduct:
             raise KeyError("a path step is not a stored edge")  # pragma: no cover - paths only use stored edges
         t = self.transition[slots[np.arange(len(us)), np.argmax(found, axis=1)]]
         weights, actions = self.ticks[t].tolist(), [self.wts.transitions[k].action for k in t.tolist()]
-        s, q = np.divmod(self.ids[np.append(us, closing_to)], self.Q)  # compact ids -> index(s) * Q + q
-        states, configs = self.wts.states, self.automaton_states
-        nodes = [(states[a], *configs[b]) for a, b in zip(s.tolist(), q.tolist(), strict=True)]
+        nodes = [self.node(k) for k in ids + [closing_to]]
         path = [(nodes[0], 0, None)] + [(nodes[m + 1], weights[m], actions[m]) for m in range(len(us) - 1)]
         return path, (nodes[-1], weights[-1], actions[-1])
 
