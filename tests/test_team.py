@@ -573,7 +573,7 @@ def test_batched_search_keys_are_exact(case):
 
     widths, rows = case
     array = np.array(rows, dtype=np.int64).reshape(len(rows), len(widths))
-    keys = [tuple(word) for word in _Keys(widths).words(array).tolist()]
+    keys = [tuple(word) for word in _Keys(widths).words(array).T.tolist()]  # words come word by word
     for a, ka in zip(rows, keys, strict=True):
         for b, kb in zip(rows, keys, strict=True):
             assert (ka == kb) == (a == b)
@@ -596,7 +596,7 @@ def test_closed_table_keeps_the_least_g_per_key(n_words, batches):
         digits = [[key // 3**w % 3 for w in range(n_words - 1)] + [key // 3 ** (n_words - 1)] for key, _g in batch]
         words = np.array(digits, dtype=np.int64).reshape(len(batch), n_words)  # keys differ in later words only
         g = np.array([g for _key, g in batch], dtype=np.int64)
-        keep = table.improve(words, g).tolist()
+        keep = table.improve(words.T.copy(), g).tolist()  # the table takes the keys word by word
         least = {}
         for key, g_key in batch:
             least[key] = min(g_key, least.get(key, g_key))

@@ -23,7 +23,9 @@ over-approximated model) -- with the nodes handled in batches held as integer ar
   keeping the least ``g``; intermediate nodes cannot repeat (each has one parent).
 
 Expanding a batch costs a few numpy calls, instead of the node-by-node search's tuples, heap operations and
-estimate calls per node.
+estimate calls per node. Rows of 2-D arrays are picked with ``np.take(..., axis=0)`` and ``np.compress``, which
+copy them three to four times faster than indexing with an array or a mask (numpy 2.4), and the hash table keeps
+its keys word by word.
 """
 
 from __future__ import annotations
@@ -73,7 +75,7 @@ def _sorted_groups(columns: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
     order = np.lexsort(keys) if len(keys) else np.arange(len(columns))
     new = np.ones(len(order), dtype=bool)
     if len(order) > 1:
-        ordered = columns[order]
+        ordered = np.take(columns, order, axis=0)
         new[1:] = (ordered[1:] != ordered[:-1]).any(axis=1)
     return order, new
 
@@ -109,11 +111,13 @@ class _Keys:
         self.layout.append(current)
 
     def words(self, rows: np.ndarray) -> np.ndarray:
-        """The packed words of each row, shape ``(len(rows), number of words)``."""
-        words = np.zeros((len(rows), len(self.layout)), dtype=np.int64)
+        """The packed words of the rows, word by word: shape ``(number of words, len(rows))`` (each word's values
+        contiguous, as the hash table reads them)."""
+        words = np.zeros((len(self.layout), len(rows)), dtype=np.int64)
         for w, word in enumerate(self.layout):
+            packed = words[w]
             for col, shift in word:
-                words[:, w] |= rows[:, col] << shift
+                packed |= rows[:, col] << shift
         return words
 
 
@@ -130,7 +134,8 @@ class _Closed:
     probing); a row stops at its key or at the free slot it claims for it, a row that loses a claim to another
     looks at that slot again, and the rest move one slot on.
     Kept at most half full, so the expected number of rounds is small. Replaces a dictionary lookup per joint
-    node, which costs about a microsecond in tables of millions of keys.
+    node, which costs about a microsecond in tables of millions of keys. Keys are stored and compared word by
+    word (one array per word): gathering and comparing 1-D arrays is several times faster than rows of a 2-D one.
     """
 
     def __init__(self, n_words: int, capacity: int = 1 << 12) -> None:
@@ -140,7 +145,7 @@ class _Closed:
 
     def _allocate(self, capacity: int) -> None:
         self.bits = capacity.bit_length() - 1
-        self.keys = np.full((capacity, self.n_words), _EMPTY, dtype=np.int64)
+        self.keys = [np.full(capacity, _EMPTY, dtype=np.int64) for _ in range(self.n_words)]  # word by word
         self.g = np.full(capacity, _BIG, dtype=np.int64)
         self.owner = np.empty(capacity, dtype=np.int64)  # scratch: claims of one round (read after written)
         self.least = np.empty(capacity, dtype=np.int64)  # scratch: least g per slot within one batch
@@ -148,29 +153,32 @@ class _Closed:
     def _hash(self, words: np.ndarray) -> np.ndarray:
         # each word is folded into the running state, which is multiplied and shifted after every word, so a word's
         # position counts (a fixed mixing per word would let equal words a few positions apart cancel out)
-        mixed = np.zeros(len(words), dtype=np.uint64)
-        for w in range(words.shape[1]):
-            mixed = (mixed ^ words[:, w].astype(np.uint64)) * _MULTIPLIERS[w % len(_MULTIPLIERS)]
+        mixed = np.zeros(words.shape[1], dtype=np.uint64)
+        for w in range(len(words)):
+            mixed = (mixed ^ words[w].astype(np.uint64)) * _MULTIPLIERS[w % len(_MULTIPLIERS)]
             mixed ^= mixed >> np.uint64(29)
         return ((mixed * _MULTIPLIERS[0]) >> np.uint64(64 - self.bits)).astype(np.int64)
 
     def _slots(self, words: np.ndarray) -> np.ndarray:
-        """Each row's slot: where its key is stored, or the free slot it claims (copies of a key share one)."""
+        """Each row's slot (``words``: word by word, as :meth:`_Keys.words` packs them): where its key is stored,
+        or the free slot it claims (copies of a key share one)."""
         mask = (1 << self.bits) - 1
         slots = self._hash(words)
-        pending = np.arange(len(words))
-        owner = self.owner
-        single = words[:, 0] if self.n_words == 1 else None  # one word: compare as a vector
+        pending = np.arange(words.shape[1])
+        owner, keys = self.owner, self.keys
         while len(pending):
             probe = slots[pending]
-            stored = self.keys[probe]
-            same = stored[:, 0] == single[pending] if single is not None else (stored == words[pending]).all(axis=1)
-            free = stored[:, 0] == _EMPTY
+            first = keys[0][probe]
+            same = first == words[0][pending]
+            for w in range(1, self.n_words):
+                same &= keys[w][probe] == words[w][pending]
+            free = first == _EMPTY
             if free.any():  # several rows may claim one free slot: one gets it, the others look at it again
                 claim, at = pending[free], probe[free]
                 owner[at] = claim
                 won = owner[at] == claim
-                self.keys[at[won]] = words[claim[won]]
+                for w in range(self.n_words):
+                    keys[w][at[won]] = words[w][claim[won]]
                 self.size += int(won.sum())
                 same[np.flatnonzero(free)[won]] = True
             on = ~same & ~free  # a different key in the slot: probe the next one
@@ -179,25 +187,27 @@ class _Closed:
         return slots
 
     def improve(self, words: np.ndarray, g: np.ndarray) -> np.ndarray:
-        """The rows to keep (ascending indices): per distinct row of ``words``, one copy with the least ``g`` of
-        its copies, where that is less than the least recorded for the key so far (it is then recorded)."""
-        if 2 * (self.size + len(words)) > len(self.g):
-            self._grow(self.size + len(words))
+        """The rows to keep (ascending indices): per distinct row (``words`` word by word, shape ``(number of
+        words, rows)``), one copy with the least ``g`` of its copies, where that is less than the least recorded
+        for the key so far (it is then recorded)."""
+        n = words.shape[1]
+        if 2 * (self.size + n) > len(self.g):
+            self._grow(self.size + n)
         slots = self._slots(words)
         least = self.least
         least[slots] = _BIG
         np.minimum.at(least, slots, g)
         keep = np.flatnonzero((g == least[slots]) & (g < self.g[slots]))
         first = self.owner  # the first of the copies of equal least g
-        first[slots[keep]] = len(words)
+        first[slots[keep]] = n
         np.minimum.at(first, slots[keep], keep)
         keep = keep[first[slots[keep]] == keep]
         self.g[slots[keep]] = g[keep]
         return keep
 
     def _grow(self, needed: int) -> None:
-        used = self.keys[:, 0] != _EMPTY
-        words, g = self.keys[used], self.g[used]
+        used = self.keys[0] != _EMPTY
+        words, g = np.stack([key[used] for key in self.keys]), self.g[used]
         capacity = len(self.g)
         while 2 * needed > capacity:
             capacity *= 2
@@ -329,7 +339,7 @@ class _Moves:
         table = self.tables[i]
         places = keys[:, :-1]
         first, inverse = _first_rows(places)
-        posts = self._targets(i, places[first])
+        posts = self._targets(i, np.take(places, first, axis=0))
         sizes = np.fromiter(map(len, posts), dtype=np.int64, count=len(posts))
         flat = np.concatenate(posts) if posts else np.zeros(0, dtype=np.int64)
         key_of, at = _ranges((np.cumsum(sizes) - sizes)[inverse], sizes[inverse])  # each key's targets in flat
@@ -350,9 +360,9 @@ class _Moves:
 
     def table(self, rows: np.ndarray, i: int, k: int):
         """Per row: start and count of agent ``i``'s moves in the returned flat arrays (targets, nexts, values)."""
-        local = rows[:, self.columns[i]]
+        local = np.take(rows, self.columns[i], axis=1)
         first, inverse = _first_rows(local)
-        distinct = local[first]
+        distinct = np.take(local, first, axis=0)
         keys = list(map(tuple, distinct.tolist()))
         cache = self.cache[i][k]
         found = [cache.get(key) for key in keys]
@@ -500,7 +510,7 @@ def batched_search(model, automata, heuristics, *, horizon: int, delay: int, bud
     def push(f_values: np.ndarray, level: int, *arrays) -> None:
         for f in np.unique(f_values).tolist():
             pick = f_values == f
-            open_.setdefault(f, {}).setdefault(level, []).append(tuple(a[pick] for a in arrays))
+            open_.setdefault(f, {}).setdefault(level, []).append(tuple(np.compress(pick, a, axis=0) for a in arrays))
 
     rows0, h0 = [], []
     for configs in itertools.product(*(aut.initial(model.label(i, model.initial[i]))
@@ -553,7 +563,7 @@ def batched_search(model, automata, heuristics, *, horizon: int, delay: int, bud
         if len(weight_tables[j]) != len(ids.weights[j]):
             weight_tables[j] = np.asarray(ids.weights[j], dtype=np.int64)
         pick, move = _ranges(starts, counts)
-        rows, g, hold, hnew, sid = rows[pick], g[pick], hold[pick], hnew[pick], sid[pick]
+        rows, g, hold, hnew, sid = (np.take(a, pick, axis=0) for a in (rows, g, hold, hnew, sid))
         f = F + weight_tables[j][rows[:, n + j]] + values[move] - hold[:, j]
         g = g + weight_tables[j][rows[:, n + j]]
         rows[:, 2 * n + j], rows[:, 3 * n + j], hnew[:, j] = targets[move], nexts[move], values[move]
@@ -566,7 +576,7 @@ def batched_search(model, automata, heuristics, *, horizon: int, delay: int, bud
         words = keys.words(joint)
         keep = best[k + 1].improve(words, g)  # the cheapest copy of each new joint node, where it improves
         if len(keep):
-            joint, g, hnew, sid, f = joint[keep], g[keep], hnew[keep], sid[keep], f[keep]
+            joint, g, hnew, sid, f = (np.take(a, keep, axis=0) for a in (joint, g, hnew, sid, f))
             child_sid = store.add(k + 1, joint, sid)
             child = np.concatenate([joint, np.full_like(joint, -1)], axis=1)
             push(f, level + 1, child, g, hnew, np.zeros_like(hnew), child_sid)
