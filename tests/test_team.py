@@ -561,6 +561,45 @@ def test_cost_to_go_tables_equal_the_recursion(case):
                             frontier.add(((t, k + 1), q2))
 
 
+@settings(max_examples=30, deadline=None)
+@given(line_problems())
+def test_cost_to_go_tables_reuse_the_post_queries_of_saturated_steps(case):
+    """Once the reachable sets stop changing, the tables take the previous step's ``Post`` queries instead of
+    asking again (a horizon beyond the line's length makes that happen); every value still equals the recursion's."""
+    import mitlplan.team.centralized as central
+    from mitlplan.automata.alternating import FormulaAutomaton
+    from mitlplan.team.synthesis import reachable_cells
+    from mitlplan.wts.search import Budget
+
+    model, formulas, _short = case
+    n_cells = max(c for row in reachable_cells(model, 8)[0] for c in row) + 1
+    horizon = n_cells + 2  # every reachable set is the whole line from step n_cells - 1 on
+    reach = reachable_cells(model, horizon)
+    queries = []
+    original = central._target_indices
+
+    def counted(*args):
+        queries.append(args[1])
+        return original(*args)
+
+    for i, phi in enumerate(formulas):
+        aut = FormulaAutomaton(phi, scale=1)
+        queries.clear()
+        central._target_indices = counted
+        try:
+            _h, table = central._cost_to_go_and_tables(model, i, aut, horizon=horizon, reach=reach,
+                                                       budget=Budget(None, None))  # fmt: skip
+        finally:
+            central._target_indices = original
+        slow = central._cost_to_go(model, i, aut, horizon=horizon, reach=reach, budget=Budget(None, None),
+                                   tables=False)  # fmt: skip
+        assert table is not None and len(queries) < horizon
+        for k in range(horizon + 1):
+            for cell, row in table.index[k].items():
+                for q, column in table.config_index.items():
+                    assert table.values[k][row, column] == slow(((cell, k), q)), (k, cell, q)
+
+
 @settings(max_examples=200, deadline=None)
 @given(st.lists(st.integers(1, 40), min_size=1, max_size=12).flatmap(
     lambda widths: st.tuples(st.just(widths), st.lists(st.tuples(*(st.integers(0, (1 << w) - 1) for w in widths)),

@@ -269,7 +269,6 @@ class _Moves:
         self.cache: list[list[dict]] = [[{} for _ in range(horizon)] for _ in range(n)]  # key -> (start, count)
         self.flat = [_Flat() for _ in range(n)]
         self.columns = [[i, *model.neighbors[i], n + i] for i in range(n)]
-        self.posts: list[dict] = [{} for _ in range(n)]  # (cell, neighbour cells) ids -> target ids, ascending
         self.tables = list(tables) if tables is not None else [None] * n
         for i, table in enumerate(self.tables):  # the tables' configuration columns as the agent's configuration ids
             if table is not None:
@@ -310,28 +309,23 @@ class _Moves:
             raise Declined(f"more than {self.max_cells} cells or 2**{self.config_bits[i]} configurations")
         return targets, nexts, values
 
-    def _targets(self, i: int, places: np.ndarray) -> list[np.ndarray]:
-        """``Post_i`` of each row ``(cell, neighbour cells)`` of ``places`` (ids), as target ids in ascending
-        order of the cells."""
-        cache = self.posts[i]
-        keys = list(map(tuple, places.tolist()))
-        missing = [m for m, key in enumerate(keys) if key not in cache]
-        if missing:
-            values = self.cell_values
-            cells, neighbours = values[places[missing, 0]], values[places[missing, 1:]]
-            if self.model.post_rows is not None:
-                owner, targets = self.model.post_rows(i, cells, neighbours)
-            else:
-                owner, targets = set_pairs(self.model.post(i, c, tuple(nb)) for c, nb in zip(
-                    cells.tolist(), neighbours.tolist(), strict=True))  # fmt: skip
-            lookup = self.cell_ids
-            found = lookup[np.clip(targets, -1, len(lookup) - 1)]
-            if len(found) and found.min() < 0:
-                raise Declined(f"a Post target outside the {self.max_cells} reachable cells")
-            bounds = np.searchsorted(owner, np.arange(len(missing) + 1)).tolist()
-            for m, key in enumerate(missing):
-                cache[keys[key]] = found[bounds[m] : bounds[m + 1]]
-        return [cache[key] for key in keys]
+    def _targets(self, i: int, places: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+        """``Post_i`` of each row ``(cell, neighbour cells)`` of ``places`` (ids): ``(sizes, targets)``, the number
+        of targets per row and the target ids of all rows laid end to end (per row in ascending order of the
+        cells). Not cached: a (cell, neighbour cells) pair seldom comes back with another configuration or step
+        (under 1% of the pairs in the team benchmark's family), and the keys' moves are cached by :meth:`table`."""
+        values = self.cell_values
+        cells, neighbours = values[places[:, 0]], values[places[:, 1:]]
+        if self.model.post_rows is not None:
+            owner, targets = self.model.post_rows(i, cells, neighbours)
+        else:
+            owner, targets = set_pairs(self.model.post(i, c, tuple(nb)) for c, nb in zip(
+                cells.tolist(), neighbours.tolist(), strict=True))  # fmt: skip
+        lookup = self.cell_ids
+        found = lookup[np.clip(targets, -1, len(lookup) - 1)]
+        if len(found) and found.min() < 0:
+            raise Declined(f"a Post target outside the {self.max_cells} reachable cells")
+        return np.bincount(owner, minlength=len(places)).astype(np.int64, copy=False), found
 
     def _from_tables(self, i: int, k: int, keys: np.ndarray) -> tuple[np.ndarray, np.ndarray] | None:
         """The moves of every key (row of ``keys``) at once from the agent's tables: (starts, counts) in
@@ -339,9 +333,7 @@ class _Moves:
         table = self.tables[i]
         places = keys[:, :-1]
         first, inverse = _first_rows(places)
-        posts = self._targets(i, np.take(places, first, axis=0))
-        sizes = np.fromiter(map(len, posts), dtype=np.int64, count=len(posts))
-        flat = np.concatenate(posts) if posts else np.zeros(0, dtype=np.int64)
+        sizes, flat = self._targets(i, np.take(places, first, axis=0))
         key_of, at = _ranges((np.cumsum(sizes) - sizes)[inverse], sizes[inverse])  # each key's targets in flat
         targets = flat[at]
         rows = self.rows_of[i][k + 1][targets]

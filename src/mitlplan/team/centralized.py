@@ -248,6 +248,7 @@ def _cost_to_go_tables(ctx: _AgentContext, budget):
     weight = np.array([0.0 if aut.is_final(q) else 1.0 for q in configs])
     values = [None] * (horizon + 1)
     values[horizon] = np.where(weight == 0, 0.0, inf)[None, :].repeat(len(cells[horizon]), axis=0)
+    previous = None  # the Post queries of step k + 1: (neighbours' reachable sets, their targets)
     for k in range(horizon - 1, -1, -1):
         budget.check_time()
         later = values[k + 1]
@@ -263,18 +264,24 @@ def _cost_to_go_tables(ctx: _AgentContext, budget):
             chunk = max(1, (1 << 22) // max(1, moves.size))
             for start in range(0, len(rows), chunk):
                 part = rows[start : start + chunk]
-                block = np.concatenate([later[part], np.full((len(part), 1), inf)], axis=1)
+                block = np.concatenate([np.take(later, part, axis=0), np.full((len(part), 1), inf)], axis=1)
                 best[part] = block[:, moves].min(axis=2)
         specs = tuple(ctx.spec(j, k) for j in model.neighbors[i])
-        targets = _target_indices(model, i, cells[k], specs, index[k + 1], budget)
+        if previous is not None and previous[0] == specs and cells[k] == cells[k + 1] == cells[k + 2]:
+            targets = previous[1]  # the reachable sets no longer change: the same Post queries as at step k + 1
+        else:
+            targets = _target_indices(model, i, cells[k], specs, index[k + 1], budget)
         if targets is None:
             return None
+        previous = (specs, targets)
         flat, sizes = targets
         now = np.full((len(cells[k]), Q), inf)
         ends = np.cumsum(sizes)
         # h_k of each cell: the least of best over its targets, a slice of cells at a time (at most about 2**22
         # gathered values each, the time limit checked between them: Post of a cell can have thousands of targets)
+        # (configurations first: the reduction then runs along contiguous rows, about twice as fast)
         per = max(1, _GATHER_VALUES // max(1, Q))
+        best_by_config = np.ascontiguousarray(best.T)
         lo = 0
         while lo < len(sizes):
             budget.check_time()
@@ -283,9 +290,9 @@ def _cost_to_go_tables(ctx: _AgentContext, budget):
             part = sizes[lo:hi]
             nonempty = part > 0
             if nonempty.any():
-                gathered = best[flat[first : int(ends[hi - 1])]]
+                gathered = np.take(best_by_config, flat[first : int(ends[hi - 1])], axis=1)
                 offsets = (np.cumsum(part) - part)[nonempty]
-                now[lo:hi][nonempty] = np.minimum.reduceat(gathered, offsets, axis=0)
+                now[lo:hi][nonempty] = np.minimum.reduceat(gathered, offsets, axis=1).T
             lo = hi
         values[k] = now + weight[None, :]
     return _Tables(index, config_index, values, configs, label_of, padded)
