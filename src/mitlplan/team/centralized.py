@@ -208,15 +208,22 @@ def _cost_to_go_tables(ctx: _AgentContext, budget):
     """
     model, i, aut, reach, horizon, delay = ctx.model, ctx.i, ctx.automaton, ctx.reach, ctx.horizon, ctx.delay
     inf = float("inf")
-    cells = [sorted(reach[i][k], key=repr) for k in range(horizon + 1)]
-    index = [{c: n for n, c in enumerate(row)} for row in cells]
-    labels: dict = {}
+    ordered: dict = {}  # reachable set -> (its cells in order, their rows): shared by the steps with equal sets
+    for k in range(horizon + 1):
+        if reach[i][k] not in ordered:
+            row = sorted(reach[i][k], key=repr)
+            ordered[reach[i][k]] = (row, {c: n for n, c in enumerate(row)})
+    cells = [ordered[reach[i][k]][0] for k in range(horizon + 1)]
+    index = [ordered[reach[i][k]][1] for k in range(horizon + 1)]
+    label_of_cell: dict = {}  # each cell's label, asked once (cells come back at every step)
     for row in cells:
         for c in row:
-            labels.setdefault(model.label(i, c), None)
-    label_list = list(labels)
+            if c not in label_of_cell:
+                label_of_cell[c] = model.label(i, c)
+    label_list = list(dict.fromkeys(label_of_cell.values()))  # in order of first appearance
     label_number = {lab: n for n, lab in enumerate(label_list)}
-    label_of = [np.array([label_number[model.label(i, c)] for c in row], dtype=np.int64) for row in cells]
+    number_of_cell = {c: label_number[lab] for c, lab in label_of_cell.items()}
+    label_of = [np.array([number_of_cell[c] for c in row], dtype=np.int64) for row in cells]
     # configurations reachable under any of the agent's labels, with their successors per label
     configs = list(dict.fromkeys(aut.initial(model.label(i, model.initial[i]))))
     config_index = {q: n for n, q in enumerate(configs)}
