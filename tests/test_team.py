@@ -600,6 +600,54 @@ def test_cost_to_go_tables_reuse_the_post_queries_of_saturated_steps(case):
                     assert table.values[k][row, column] == slow(((cell, k), q)), (k, cell, q)
 
 
+def _recursive_cost_to_go(ctx):
+    """The least remaining cost from a node of ``ctx`` (an ``_AgentContext``), by recursion over its successors."""
+    import math
+
+    memo: dict = {}
+
+    def h(node):
+        if node not in memo:
+            (_cell, k), q = node
+            if k == ctx.horizon:
+                memo[node] = 0.0 if ctx.automaton.is_final(q) else math.inf
+            else:
+                memo[node] = min((w + h(nxt) for nxt, w, _a in ctx.successors(node)), default=math.inf)
+        return memo[node]
+
+    return h
+
+
+@settings(max_examples=40, deadline=None)
+@given(line_problems(), st.data())
+def test_cost_to_go_tables_against_fixed_neighbours_that_move_late(case, data):
+    """With neighbours following fixed runs (one cell per step), a step reuses the next step's ``Post`` queries only
+    while those cells stay the same: a neighbour that moves after the agent's reachable set has stopped changing
+    changes the queries, and every value still equals the recursion over the same context."""
+    from mitlplan.automata.alternating import FormulaAutomaton
+    from mitlplan.team.centralized import _cost_to_go_tables
+    from mitlplan.team.synthesis import _AgentContext, reachable_cells
+    from mitlplan.wts.search import Budget
+
+    model, formulas, _short = case
+    horizon = 8
+    reach = reachable_cells(model, horizon)
+    for i, phi in enumerate(formulas):
+        fixed = {}
+        for j in model.neighbors[i]:
+            late = data.draw(st.integers(1, horizon + 1), label=f"step at which agent {j} moves to cell 1")
+            fixed[j] = tuple(0 if k < late else 1 for k in range(horizon + 1))
+        aut = FormulaAutomaton(phi, scale=1)
+        ctx = _AgentContext(model, i, aut, fixed, reach, horizon, 1, protect=False)
+        table = _cost_to_go_tables(ctx, Budget(None, None))
+        assert table is not None
+        h = _recursive_cost_to_go(ctx)
+        for k in range(horizon + 1):
+            for cell, row in table.index[k].items():
+                for q, column in table.config_index.items():
+                    assert table.values[k][row, column] == h(((cell, k), q)), (k, cell, q, fixed)
+
+
 @settings(max_examples=200, deadline=None)
 @given(st.lists(st.integers(1, 40), min_size=1, max_size=12).flatmap(
     lambda widths: st.tuples(st.just(widths), st.lists(st.tuples(*(st.integers(0, (1 << w) - 1) for w in widths)),
