@@ -177,3 +177,17 @@ def test_out_must_be_a_folder_and_is_checked_before_solving(tmp_path, capsys):
     captured = capsys.readouterr()
     assert f"--out {afile / 'sub'}: {afile} is a file, so the folder cannot be created" in captured.err
     assert "status:" not in captured.out
+
+
+def test_a_scenario_given_to_plan_and_a_wts_given_to_solve_say_which_command_reads_them(tmp_path, capsys):
+    """The two file formats mixed up: each error names the keys it did not expect and the command that reads the
+    file."""
+    assert main(["plan", "examples/two_agents.yaml", "F green"]) == 2
+    err = capsys.readouterr().err
+    assert "unknown keys ['abstraction', 'agents'" in err and "looks like a scenario" in err
+    assert "mitlplan solve SCENARIO" in err
+    assert main(["solve", "examples/paper_wts.yaml", "--out", str(tmp_path / "out")]) == 2
+    err = capsys.readouterr().err
+    assert "states: unknown key" in err and "looks like a weighted transition system" in err
+    assert "mitlplan plan FILE FORMULA" in err
+    assert not (tmp_path / "out").exists()

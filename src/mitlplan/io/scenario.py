@@ -275,6 +275,9 @@ def _format_errors(exc: ValidationError, source: str, data: dict | None = None) 
         if len(loc) > 1 and loc[0] == "agents" and loc[1] in names:
             msg += f" (agent {names[loc[1]]})"
         lines.append(f"  {path}: {msg}")
+    if isinstance(data, dict) and {"states", "transitions"} <= data.keys() and "workspace" not in data:
+        lines.append("  (this looks like a weighted transition system, which `mitlplan plan FILE FORMULA` plans; a "
+                     "scenario has a workspace, regions and agents: docs/scenarios.md)")
     return f"{source}: invalid scenario\n" + "\n".join(lines)
 
 

@@ -520,7 +520,10 @@ class WTS:
             raise WTSError(f"a WTS description must be a mapping, got {type(data).__name__}")
         unknown = set(data) - {"states", "initial", "transitions", "labels"}
         if unknown:
-            raise WTSError(f"unknown keys {sorted(unknown)}; expected states, initial, transitions, labels")
+            hint = ""
+            if {"workspace", "agents"} & unknown and "states" not in data:
+                hint = " (this looks like a scenario, which `mitlplan solve SCENARIO --out DIR` solves)"
+            raise WTSError(f"unknown keys {sorted(unknown)}; expected states, initial, transitions, labels{hint}")
         for key in ("states", "initial", "transitions"):
             if key not in data:
                 raise WTSError(f"missing key {key!r}")
