@@ -600,6 +600,61 @@ def test_cost_to_go_tables_reuse_the_post_queries_of_saturated_steps(case):
                     assert table.values[k][row, column] == slow(((cell, k), q)), (k, cell, q)
 
 
+def _automaton_cost(model, i, aut, cells, horizon):
+    """The centralized search's cost of agent ``i`` along ``cells`` (its steps with something pending, the least
+    over the automaton's configurations), or inf when no configuration is final at the end."""
+    import math
+
+    best = {q: 0 for q in aut.initial(model.label(i, cells[0]))}
+    for k in range(horizon):
+        nxt: dict = {}
+        for q, cost in best.items():
+            for q2 in aut.successors(q, 1, model.label(i, cells[k + 1])):
+                nxt[q2] = min(nxt.get(q2, math.inf), cost + (0 if aut.is_final(q) else 1))
+        best = nxt
+    return min((c for q, c in best.items() if aut.is_final(q)), default=math.inf)
+
+
+@settings(max_examples=60, deadline=None)
+@given(line_problems(), st.data())
+def test_joint_response_natively_equals_the_follower_model(case, data):
+    """A joint re-plan with the other agents following their runs natively in the batched search (integer cells,
+    estimate tables) has a run exactly when the follower model's centralized search has one, of the same cost, and
+    it is valid for the actual cells of everybody; the others follow their runs."""
+    from mitlplan.automata.alternating import FormulaAutomaton
+    from mitlplan.logic import ast
+    from mitlplan.team.centralized import centralized
+    from mitlplan.team.groups import follower_model, joint_response
+    from mitlplan.team.synthesis import reachable_cells
+    from mitlplan.wts.search import Budget
+
+    model, formulas, horizon = case
+    n = model.n_agents
+    group = tuple(sorted(data.draw(st.sampled_from([e for e in itertools.combinations(range(n), 2)
+                                                    if e[1] in model.neighbors[e[0]]]), label="group")))  # fmt: skip
+    reach = reachable_cells(model, horizon)
+    runs = {j: (model.initial[j], *(data.draw(st.sampled_from(sorted(reach[j][k])), label=f"cell of {j} at {k}")
+                                    for k in range(1, horizon + 1)))
+            for j in range(n) if j not in group}  # fmt: skip
+    automata = [FormulaAutomaton(phi, scale=1) for phi in formulas]
+    got = joint_response(model, automata, group, runs, horizon=horizon, budget=Budget(None, None))
+    true = FormulaAutomaton(ast.TRUE, scale=1)
+    local = [automata[i] if i in group else true for i in range(n)]
+    oracle = centralized(follower_model(model, runs, group), local, horizon=horizon, budget=Budget(None, None))
+    assert (got is None) == (oracle.run is None)
+    if got is None:
+        return
+    expected = {i: tuple(c if i in group else c[1] for c in oracle.run.agent(i)) for i in group}
+    assert sum(_automaton_cost(model, i, automata[i], got[i], horizon) for i in group) == sum(
+        _automaton_cost(model, i, automata[i], expected[i], horizon) for i in group)  # fmt: skip
+    cells = {**got, **{j: (model.initial[j], *runs[j][1:]) for j in runs}}
+    for i in group:
+        assert got[i][0] == model.initial[i]
+        for k in range(horizon):
+            specs = tuple(cells[j][k] for j in model.neighbors[i])
+            assert got[i][k + 1] in model.post(i, got[i][k], specs), (i, k)
+
+
 def _recursive_cost_to_go(ctx):
     """The least remaining cost from a node of ``ctx`` (an ``_AgentContext``), by recursion over its successors."""
     import math

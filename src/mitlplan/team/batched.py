@@ -262,20 +262,25 @@ class _Moves:
     :func:`agent_moves`. Both give the same moves in the same order (targets ascending, then the automaton's order).
     """
 
-    def __init__(self, model, heuristics, tables, ids: _Interned, delay: int, horizon: int) -> None:
+    def __init__(self, model, heuristics, tables, ids: _Interned, delay: int, horizon: int, fixed=None) -> None:
         self.model, self.heuristics, self.ids, self.delay = model, heuristics, ids, delay
+        self.fixed = dict(fixed or {})  # agent -> the run it follows (one move per step, not checked)
         self.max_cells = len(ids.cells)
         n = model.n_agents
         self.cache: list[list[dict]] = [[{} for _ in range(horizon)] for _ in range(n)]  # key -> (start, count)
         self.flat = [_Flat() for _ in range(n)]
         self.columns = [[i, *model.neighbors[i], n + i] for i in range(n)]
-        self.tables = list(tables) if tables is not None else [None] * n
+        self.tables = [None if i in self.fixed else t for i, t in enumerate(tables)] if tables is not None else [
+            None] * n  # fmt: skip
         for i, table in enumerate(self.tables):  # the tables' configuration columns as the agent's configuration ids
             if table is not None:
                 for q in table.configs:
                     ids.config(i, q)
         # each agent's key width for configurations: the tables' columns (all its configurations), else 2**20
         self.config_bits = [_CONFIG_BITS if t is None else max(1, len(t.configs).bit_length()) for t in self.tables]
+        for i in self.fixed:  # a fixed agent keeps one of its initial configurations
+            initial = dict.fromkeys(ids.automata[i].initial(model.label(i, model.initial[i])))
+            self.config_bits[i] = max(1, len(initial).bit_length())
         self.cell_ids = _id_lookup(ids.cells)
         self.cell_values = np.asarray(ids.cells, dtype=np.int64) if self.cell_ids is not None else None
         self.rows_of: list = [None] * n  # per agent with tables, per step: cell id -> row of the values (-1: none)
@@ -352,6 +357,14 @@ class _Moves:
 
     def table(self, rows: np.ndarray, i: int, k: int):
         """Per row: start and count of agent ``i``'s moves in the returned flat arrays (targets, nexts, values)."""
+        if i in self.fixed:  # one move: the run's next cell, the configuration kept, cost-to-go 0
+            configs = rows[:, self.model.n_agents + i]
+            distinct = np.unique(configs)
+            flat = self.flat[i]
+            start = flat.extend(np.full(len(distinct), self.ids.cell_id[self.fixed[i][k + 1]]), distinct,
+                                np.zeros(len(distinct), dtype=np.int64))  # fmt: skip
+            starts = start + np.searchsorted(distinct, configs)
+            return (starts, np.ones(len(rows), dtype=np.int64), *(a[: flat.size] for a in flat.arrays))
         local = np.take(rows, self.columns[i], axis=1)
         first, inverse = _first_rows(local)
         distinct = np.take(local, first, axis=0)
@@ -421,7 +434,7 @@ class _Store:
 
 
 def batched_search(model, automata, heuristics, *, horizon: int, delay: int, budget: Budget, reach,
-                   batch: int = 1024, stats: dict | None = None, tables=None):  # fmt: skip
+                   batch: int = 1024, stats: dict | None = None, tables=None, fixed=None):  # fmt: skip
     """An optimal joint run of exactly ``horizon`` steps, or ``None`` when none exists (the product is exhausted).
 
     The cost is that of :func:`mitlplan.team.centralized.centralized`: per step, the number of agents with a
@@ -450,6 +463,11 @@ def batched_search(model, automata, heuristics, *, horizon: int, delay: int, bud
     tables : sequence, optional
         Per agent, the :class:`~mitlplan.team.centralized._Tables` its heuristic reads (or None): the agent's moves
         are then computed a batch of keys at a time.
+    fixed : dict, optional
+        Agents that follow given runs (``horizon + 1`` cells each, starting at their initial cells, every cell in
+        ``reach``): the only move of such an agent is to its run's next cell, its automaton configuration stays
+        (give it the formula ``true``), and its transitions are not checked; the others' ``Post`` sees its actual
+        cells (the semantics of :func:`mitlplan.team.groups.follower_model`).
 
     Returns
     -------
@@ -488,7 +506,7 @@ def batched_search(model, automata, heuristics, *, horizon: int, delay: int, bud
     universe = sorted(frozenset().union(*(s for agent in reach for s in agent)), key=repr)
     for cell in universe:
         ids.cell(cell)
-    moves = _Moves(model, heuristics, tables, ids, delay, horizon)
+    moves = _Moves(model, heuristics, tables, ids, delay, horizon, fixed)
     keys = _Keys([max(1, len(universe).bit_length())] * n + moves.config_bits)
     store = _Store(horizon)
     # joint row -> least g generated; a joint node is pushed only when its g improves, so every open copy but the

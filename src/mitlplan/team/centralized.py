@@ -108,9 +108,12 @@ def _cost_to_go(model, i, automaton, *, horizon, reach, budget, tables: bool = T
                                   tables=tables)[0]  # fmt: skip
 
 
-def _cost_to_go_and_tables(model, i, automaton, *, horizon, reach, budget, tables: bool = True):
-    """:func:`_cost_to_go` and the :class:`_Tables` its values come from (None when they declined)."""
-    ctx = _AgentContext(model, i, automaton, {}, reach, horizon, int(model.dt * automaton.scale))
+def _cost_to_go_and_tables(model, i, automaton, *, horizon, reach, budget, tables: bool = True, fixed=None):
+    """:func:`_cost_to_go` and the :class:`_Tables` its values come from (None when they declined). ``fixed``:
+    neighbours that follow given runs (their cells as exact ``Post`` arguments; the agent's moves are not checked
+    against their transitions)."""
+    ctx = _AgentContext(model, i, automaton, dict(fixed or {}), reach, horizon, int(model.dt * automaton.scale),
+                        protect=False)  # fmt: skip
     memo: dict = {}
     inf = float("inf")
     table = _cost_to_go_tables(ctx, budget) if tables else None

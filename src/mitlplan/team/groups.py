@@ -4,10 +4,10 @@ Best response (:func:`best_response`, re-exported by :mod:`mitlplan.team.synthes
 against its neighbours' current runs. Under the coupling of Def. indiv_WTS an agent may have *no* run whose
 transitions are valid for the neighbours' current cells -- a hub and a leaf of a star that must move apart both
 need the other to move differently. Then the agent and one neighbour are re-planned *together*: the centralized
-search of step 4 (:func:`mitlplan.team.centralized.centralized`) on a team model in which every other agent follows
-its current run. The pair's transitions are exact for the actual cells of everybody; the other agents' transitions
-are not checked (as in a single best response: they re-plan in their turn), and the iteration stops at a consistent
-joint run (Def. consistent_runs) only.
+search of step 4 on a team model in which every other agent follows its current run (:func:`follower_model`;
+the batched search takes such agents natively, :func:`_joint_search`). The pair's transitions are exact for the
+actual cells of everybody; the other agents' transitions are not checked (as in a single best response: they
+re-plan in their turn), and the iteration stops at a consistent joint run (Def. consistent_runs) only.
 """
 
 from __future__ import annotations
@@ -18,7 +18,7 @@ from ..automata.alternating import FormulaAutomaton
 from ..errors import SearchBudgetExceeded
 from ..logic import ast
 from ..wts.search import Budget
-from .synthesis import SynthesisOutcome, TeamModel, _joint, consistency_violations, reachable_cells
+from .synthesis import SynthesisOutcome, TeamModel, _joint, consistency_violations, post_of_cells, reachable_cells
 
 _FOLLOW = "follows"  # the cell of an agent outside the group at step k is (k, its run's cell)
 
@@ -84,22 +84,66 @@ def joint_response(model: TeamModel, automata, group: tuple[int, ...], runs: dic
     >>> joint_response(model, automata, (0, 1), {2: (3, 3, 3, 3)}, horizon=3, budget=Budget(None, None))
     {0: (0, 1, 2, 3), 1: (3, 3, 3, 3)}
     """
+    from .batched import Declined
     from .centralized import centralized
 
-    follow = follower_model(model, runs, group)
     true = FormulaAutomaton(ast.TRUE, scale=automata[0].scale)
     local = [automata[i] if i in group else true for i in range(model.n_agents)]
     sub = budget.share(max_states)
     try:
-        outcome = centralized(follow, local, horizon=horizon, budget=sub)
+        try:
+            cells = _joint_search(model, local, group, runs, horizon=horizon, budget=sub)
+        except Declined:  # the batched search cannot key this model: the follower model, node by node
+            outcome = centralized(follower_model(model, runs, group), local, horizon=horizon, budget=sub)
+            cells = None if outcome.run is None else outcome.run.cells
     except SearchBudgetExceeded:
         budget.check_time()  # the caller's time is up: say so; otherwise only this group's share ran out
-        outcome = None
+        cells = None
     finally:
         budget.take_back(sub)
-    if outcome is None or outcome.run is None:
+    if cells is None:
         return None
-    return {i: outcome.run.agent(i) for i in group}
+    return {i: tuple(joint[i] for joint in cells) for i in group}
+
+
+def _joint_search(model: TeamModel, automata, group: tuple[int, ...], runs: dict[int, tuple], *, horizon: int,
+                  budget: Budget) -> tuple | None:  # fmt: skip
+    """The centralized search of :func:`joint_response` on ``model`` itself, the agents outside ``group`` following
+    ``runs`` natively (:func:`mitlplan.team.batched.batched_search` with ``fixed``): the same joint steps and costs
+    as on :func:`follower_model`, whose cells ``(k, cell)`` the batched search's integer keys and estimate tables do
+    not take. The joint cells per step, or None when the group has no runs; raises ``Declined`` as the batched
+    search does."""
+    from .batched import Declined, batched_search
+    from .centralized import _cost_to_go_and_tables
+
+    n = model.n_agents
+    members = frozenset(group)
+    if any(len(runs[j]) <= horizon for j in range(n) if j not in members):
+        raise Declined("a run shorter than the horizon")  # (the follower model: no move past its end)
+    # each other agent's cells step by step: its initial cell, then its run's (as in follower_model)
+    fixed = {j: (model.initial[j], *runs[j][1 : horizon + 1]) for j in range(n) if j not in members}
+    # the group's cells reachable against the others' runs (exact cells for them), the others' runs as they are
+    reach = [[frozenset({model.initial[i]})] for i in range(n)]
+    for k in range(horizon):
+        for i in range(n):
+            if i in members:
+                specs = tuple(fixed[j][k] if j in fixed else reach[j][k] for j in model.neighbors[i])
+                reach[i].append(post_of_cells(model, i, reach[i][k], specs, budget=budget))
+            else:
+                reach[i].append(frozenset({fixed[i][k + 1]}))
+    heuristics, tables = [], []
+    for i, aut in enumerate(automata):
+        if i in members:
+            h, table = _cost_to_go_and_tables(model, i, aut, horizon=horizon, reach=reach, budget=budget,
+                                              fixed={j: fixed[j] for j in model.neighbors[i] if j in fixed})
+        else:
+            h, table = (lambda _node: 0.0), None  # the formula true: nothing owed
+        heuristics.append(h)
+        tables.append(table)
+    delay = int(model.dt * automata[0].scale)
+    cells = batched_search(model, automata, heuristics, horizon=horizon, delay=delay, budget=budget, reach=reach,
+                           tables=tables, fixed=fixed)  # fmt: skip
+    return None if cells is None else tuple(cells)
 
 
 def best_response(model, automata, *, horizon, budget, reach=None, max_rounds=None, joint: bool = True,
