@@ -619,8 +619,10 @@ def _automaton_cost(model, i, aut, cells, horizon):
 @given(line_problems(), st.data())
 def test_joint_response_natively_equals_the_follower_model(case, data):
     """A joint re-plan with the other agents following their runs natively in the batched search (integer cells,
-    estimate tables) has a run exactly when the follower model's centralized search has one, of the same cost, and
-    it is valid for the actual cells of everybody; the others follow their runs."""
+    estimate tables; the follower model is not built) has a run exactly when the follower model's centralized
+    search has one, of the same cost, valid for the actual cells of everybody; as built, it is the same run found
+    with the same number of product states."""
+    import mitlplan.team.groups as groups
     from mitlplan.automata.alternating import FormulaAutomaton
     from mitlplan.logic import ast
     from mitlplan.team.centralized import centralized
@@ -637,14 +639,25 @@ def test_joint_response_natively_equals_the_follower_model(case, data):
                                     for k in range(1, horizon + 1)))
             for j in range(n) if j not in group}  # fmt: skip
     automata = [FormulaAutomaton(phi, scale=1) for phi in formulas]
-    got = joint_response(model, automata, group, runs, horizon=horizon, budget=Budget(None, None))
+
+    def not_built(*_args):
+        raise AssertionError("the native search declined: the follower model was built")
+
+    native, oracle_budget = Budget(None, None), Budget(None, None)
+    groups.follower_model = not_built
+    try:
+        got = joint_response(model, automata, group, runs, horizon=horizon, budget=native)
+    finally:
+        groups.follower_model = follower_model
     true = FormulaAutomaton(ast.TRUE, scale=1)
     local = [automata[i] if i in group else true for i in range(n)]
-    oracle = centralized(follower_model(model, runs, group), local, horizon=horizon, budget=Budget(None, None))
+    oracle = centralized(follower_model(model, runs, group), local, horizon=horizon, budget=oracle_budget)
     assert (got is None) == (oracle.run is None)
+    assert native.states == oracle_budget.states
     if got is None:
         return
     expected = {i: tuple(c if i in group else c[1] for c in oracle.run.agent(i)) for i in group}
+    assert got == expected
     assert sum(_automaton_cost(model, i, automata[i], got[i], horizon) for i in group) == sum(
         _automaton_cost(model, i, automata[i], expected[i], horizon) for i in group)  # fmt: skip
     cells = {**got, **{j: (model.initial[j], *runs[j][1:]) for j in runs}}
@@ -653,6 +666,35 @@ def test_joint_response_natively_equals_the_follower_model(case, data):
         for k in range(horizon):
             specs = tuple(cells[j][k] for j in model.neighbors[i])
             assert got[i][k + 1] in model.post(i, got[i][k], specs), (i, k)
+
+
+def test_batched_search_ignores_the_formulas_of_fixed_agents_and_checks_their_runs():
+    """A fixed agent's formula plays no part (here one that its start already violates), and a fixed run that is
+    too short or leaves the reachable cells is one clear error."""
+    from mitlplan.automata.alternating import FormulaAutomaton
+    from mitlplan.logic import ast
+    from mitlplan.team.batched import batched_search
+    from mitlplan.team.groups import _joint_search
+    from mitlplan.team.synthesis import reachable_cells
+    from mitlplan.wts.search import Budget
+
+    empty, g, bad = frozenset(), frozenset({"g"}), frozenset({"bad"})
+    model = _line_model(3, 4, [(0, 1), (1, 2)], [[empty, empty, empty, g], [empty, empty, g, empty],
+                                                   [bad, empty, empty, empty]])  # fmt: skip
+    runs = {2: (0, 1, 2, 3)}
+    true = FormulaAutomaton(ast.TRUE, scale=1)
+    tasks = [FormulaAutomaton(parse_mitl(f), scale=1) for f in ("F[0,3] g", "F[0,3] g")]
+    found = []
+    for third in (true, FormulaAutomaton(parse_mitl("G[0,3] !bad"), scale=1)):
+        budget = Budget(None, None)
+        found.append((_joint_search(model, [*tasks, third], (0, 1), runs, horizon=3, budget=budget), budget.states))
+    assert found[0][0] is not None and found[0] == found[1]
+    reach = reachable_cells(model, 3)
+    zero = [lambda _node: 0.0] * 3
+    for run, what in (((0, 1, 2), "must have 4 cells"), ((0, 1, 2, 9), "all in reach")):
+        with pytest.raises(ValueError, match=what):
+            batched_search(model, [*tasks, true], zero, horizon=3, delay=1, budget=Budget(None, None), reach=reach,
+                           fixed={2: run})  # fmt: skip
 
 
 def _recursive_cost_to_go(ctx):

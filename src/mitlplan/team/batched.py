@@ -464,10 +464,10 @@ def batched_search(model, automata, heuristics, *, horizon: int, delay: int, bud
         Per agent, the :class:`~mitlplan.team.centralized._Tables` its heuristic reads (or None): the agent's moves
         are then computed a batch of keys at a time.
     fixed : dict, optional
-        Agents that follow given runs (``horizon + 1`` cells each, starting at their initial cells, every cell in
-        ``reach``): the only move of such an agent is to its run's next cell, its automaton configuration stays
-        (give it the formula ``true``), and its transitions are not checked; the others' ``Post`` sees its actual
-        cells (the semantics of :func:`mitlplan.team.groups.follower_model`).
+        Agents that follow given runs (``horizon + 1`` cells each, every cell after the first in ``reach``; they
+        start at their initial cells): the only move of such an agent is to its run's next cell, its formula and
+        estimate are not used (it is given the formula ``true``), and its transitions are not checked; the others'
+        ``Post`` sees its actual cells (the semantics of :func:`mitlplan.team.groups.follower_model`).
 
     Returns
     -------
@@ -481,6 +481,8 @@ def batched_search(model, automata, heuristics, *, horizon: int, delay: int, bud
     Declined
         When a cell outside ``reach`` or more than ``2**20`` configurations of one agent show up (the caller
         searches node by node instead).
+    ValueError
+        When a fixed run is shorter than ``horizon + 1`` cells or leaves ``reach``.
 
     Examples
     --------
@@ -502,8 +504,19 @@ def batched_search(model, automata, heuristics, *, horizon: int, delay: int, bud
     n = model.n_agents
     stats = stats if stats is not None else {}
     stats["batches"] = 0
-    ids = _Interned(automata)
     universe = sorted(frozenset().union(*(s for agent in reach for s in agent)), key=repr)
+    if fixed:  # their formulas and estimates play no part: the formula true, estimate 0
+        from ..automata.alternating import FormulaAutomaton
+        from ..logic import ast
+
+        known = frozenset(universe)
+        for j, run in fixed.items():
+            if len(run) <= horizon or any(c not in known for c in run[1 : horizon + 1]):
+                raise ValueError(f"fixed run of agent {j} must have {horizon + 1} cells, all in reach; got {run!r}")
+        true = FormulaAutomaton(ast.TRUE, scale=automata[0].scale)
+        automata = [true if i in fixed else aut for i, aut in enumerate(automata)]
+        heuristics = [(lambda _node: 0.0) if i in fixed else h for i, h in enumerate(heuristics)]
+    ids = _Interned(automata)
     for cell in universe:
         ids.cell(cell)
     moves = _Moves(model, heuristics, tables, ids, delay, horizon, fixed)
