@@ -267,7 +267,8 @@ class _Moves:
         self.fixed = dict(fixed or {})  # agent -> the run it follows (one move per step, not checked)
         self.max_cells = len(ids.cells)
         n = model.n_agents
-        self.cache: list[list[dict]] = [[{} for _ in range(horizon)] for _ in range(n)]  # key -> (start, count)
+        # per agent and step: key -> (start, count) of its moves in flat (a fixed agent's: configuration -> start)
+        self.cache: list[list[dict]] = [[{} for _ in range(horizon)] for _ in range(n)]
         self.flat = [_Flat() for _ in range(n)]
         self.columns = [[i, *model.neighbors[i], n + i] for i in range(n)]
         self.tables = [None if i in self.fixed else t for i, t in enumerate(tables)] if tables is not None else [
@@ -357,13 +358,16 @@ class _Moves:
 
     def table(self, rows: np.ndarray, i: int, k: int):
         """Per row: start and count of agent ``i``'s moves in the returned flat arrays (targets, nexts, values)."""
+        flat = self.flat[i]
         if i in self.fixed:  # one move: the run's next cell, the configuration kept, cost-to-go 0
             configs = rows[:, self.model.n_agents + i]
             distinct = np.unique(configs)
-            flat = self.flat[i]
-            start = flat.extend(np.full(len(distinct), self.ids.cell_id[self.fixed[i][k + 1]]), distinct,
-                                np.zeros(len(distinct), dtype=np.int64))  # fmt: skip
-            starts = start + np.searchsorted(distinct, configs)
+            cache = self.cache[i][k]  # configuration -> start of its move
+            target = self.ids.cell_id[self.fixed[i][k + 1]]
+            for q in distinct.tolist():
+                if q not in cache:
+                    cache[q] = flat.extend([target], [q], [0])
+            starts = np.array([cache[q] for q in distinct.tolist()], dtype=np.int64)[np.searchsorted(distinct, configs)]
             return (starts, np.ones(len(rows), dtype=np.int64), *(a[: flat.size] for a in flat.arrays))
         local = np.take(rows, self.columns[i], axis=1)
         first, inverse = _first_rows(local)
@@ -375,7 +379,6 @@ class _Moves:
         if missing:
             made = self._from_tables(i, k, distinct[missing]) if self.tables[i] is not None else None
             if made is None:
-                flat = self.flat[i]
                 starts, counts = [], []
                 for m in missing:
                     t, q, v = self.of(i, k, keys[m])
@@ -386,7 +389,6 @@ class _Moves:
             for m, start, count in zip(missing, starts, counts, strict=True):
                 found[m] = cache[keys[m]] = (start, count)
         at = np.array(found, dtype=np.int64).reshape(-1, 2)
-        flat = self.flat[i]
         return (at[inverse, 0], at[inverse, 1], *(a[: flat.size] for a in flat.arrays))
 
 

@@ -289,7 +289,8 @@ def _cost_to_go_tables(ctx: _AgentContext, budget):
         ends = np.cumsum(sizes)
         # h_k of each cell: the least of best over its targets, a slice of cells at a time (at most about 2**22
         # gathered values each, the time limit checked between them: Post of a cell can have thousands of targets)
-        # (configurations first: the reduction then runs along contiguous rows, about twice as fast)
+        # (configurations first: the reduction runs along contiguous rows, about twice as fast; the gather a little
+        # slower)
         per = max(1, _GATHER_VALUES // max(1, Q))
         best_by_config = np.ascontiguousarray(best.T)
         lo = 0

@@ -18,7 +18,7 @@ from ..automata.alternating import FormulaAutomaton
 from ..errors import SearchBudgetExceeded
 from ..logic import ast
 from ..wts.search import Budget
-from .synthesis import SynthesisOutcome, TeamModel, _joint, consistency_violations, post_of_cells, reachable_cells
+from .synthesis import SynthesisOutcome, TeamModel, _joint, consistency_violations, reachable_cells
 
 _FOLLOW = "follows"  # the cell of an agent outside the group at step k is (k, its run's cell)
 
@@ -123,23 +123,11 @@ def _joint_search(model: TeamModel, automata, group: tuple[int, ...], runs: dict
     # each other agent's cells step by step: its initial cell, then its run's (as in follower_model)
     fixed = {j: (model.initial[j], *runs[j][1 : horizon + 1]) for j in range(n) if j not in members}
     # the group's cells reachable against the others' runs (exact cells for them), the others' runs as they are
-    reach = [[frozenset({model.initial[i]})] for i in range(n)]
-    for k in range(horizon):
-        for i in range(n):
-            if i in members:
-                specs = tuple(fixed[j][k] if j in fixed else reach[j][k] for j in model.neighbors[i])
-                reach[i].append(post_of_cells(model, i, reach[i][k], specs, budget=budget))
-            else:
-                reach[i].append(frozenset({fixed[i][k + 1]}))
-    heuristics, tables = [], []
-    for i, aut in enumerate(automata):
-        if i in members:
-            h, table = _cost_to_go_and_tables(model, i, aut, horizon=horizon, reach=reach, budget=budget,
-                                              fixed={j: fixed[j] for j in model.neighbors[i] if j in fixed})
-        else:
-            h, table = (lambda _node: 0.0), None  # the formula true: nothing owed
-        heuristics.append(h)
-        tables.append(table)
+    reach = reachable_cells(model, horizon, budget=budget, fixed=fixed)
+    heuristics, tables = [None] * n, [None] * n  # (the fixed agents': batched_search does not use them)
+    for i in group:
+        heuristics[i], tables[i] = _cost_to_go_and_tables(model, i, automata[i], horizon=horizon, reach=reach,
+                                                          budget=budget, fixed=fixed)  # fmt: skip
     delay = int(model.dt * automata[0].scale)
     cells = batched_search(model, automata, heuristics, horizon=horizon, delay=delay, budget=budget, reach=reach,
                            tables=tables, fixed=fixed)  # fmt: skip

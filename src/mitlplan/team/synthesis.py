@@ -293,7 +293,8 @@ def consistency_violations(model: TeamModel, run: JointRun) -> list[Violation]:
 
 
 # ------------------------------------------------------------------------------------------- reachable sets
-def reachable_cells(model: TeamModel, horizon: int, *, budget: Budget | None = None) -> list[list[frozenset]]:
+def reachable_cells(model: TeamModel, horizon: int, *, budget: Budget | None = None,
+                    fixed: dict[int, tuple] | None = None) -> list[list[frozenset]]:  # fmt: skip
     """``reach[i][k]``: cells agent ``i`` may occupy at step ``k`` (over-approximated, all agents together).
 
     Parameters
@@ -304,6 +305,9 @@ def reachable_cells(model: TeamModel, horizon: int, *, budget: Budget | None = N
         The number of steps.
     budget : Budget, optional
         Checked for the time limit.
+    fixed : dict, optional
+        Agents that follow given runs (cells per step ``0 .. horizon``): their sets are those cells, and the others'
+        ``Post`` takes them as exact cells.
 
     Returns
     -------
@@ -318,10 +322,14 @@ def reachable_cells(model: TeamModel, horizon: int, *, budget: Budget | None = N
     >>> [[sorted(s) for s in agent] for agent in reachable_cells(model, 2)]
     [[[0], [0, 1], [0, 1, 2]], [[3], [2, 3], [1, 2, 3]]]
     """
+    fixed = fixed or {}
     reach = [[frozenset({model.initial[i]})] for i in range(model.n_agents)]
     for k in range(horizon):
         for i in range(model.n_agents):
-            specs = tuple(reach[j][k] for j in model.neighbors[i])
+            if i in fixed:
+                reach[i].append(frozenset({fixed[i][k + 1]}))
+                continue
+            specs = tuple(fixed[j][k] if j in fixed else reach[j][k] for j in model.neighbors[i])
             reach[i].append(post_of_cells(model, i, reach[i][k], specs, budget=budget))
     return reach
 
