@@ -326,3 +326,24 @@ def test_large_grid_builds():
     d = decompose([(-10, 10), (-10, 10)], REGIONS, cell_size=20 / 200)
     assert len(d) >= 40_000
     assert d.max_diameter <= 0.1 * math.sqrt(2) + 1e-12
+
+
+def test_points_on_a_region_edge_belong_to_the_region():
+    """The boundary rule on edges whose coordinates are not exact in binary: the clipped pieces are rounded, and a
+    point of the region's closure (shapely's ``covers``) must still go to the region's cell, not the background."""
+    from shapely.geometry import Point
+    from shapely.geometry import Polygon as ShapelyPolygon
+
+    corners = [(0.2, 0.2), (1.7, 0.3), (0.9, 1.8)]
+    dec = decompose([(0, 2), (0, 2)], [Region(corners, {"a"})], cell_size=1)
+    region = ShapelyPolygon(corners)
+    rng = np.random.default_rng(7)
+    checked = 0
+    for (x0, y0), (x1, y1) in zip(corners, corners[1:] + corners[:1], strict=True):
+        for t in rng.random(300):
+            p = (x0 + t * (x1 - x0), y0 + t * (y1 - y0))
+            if region.covers(Point(p)):
+                checked += 1
+                assert "a" in dec.labels(dec.find_cell(p)), p
+    assert checked > 150
+    assert "a" in dec.labels(dec.find_cell((0.95, 0.25)))  # on the lower edge; the background piece holds it exactly

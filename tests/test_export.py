@@ -4,6 +4,8 @@ TChecker's Büchi verdict against ours. Regenerate the golden files with ``MITLP
 from __future__ import annotations
 
 import os
+import shutil
+import subprocess
 import warnings
 import xml.etree.ElementTree as ET
 from pathlib import Path
@@ -67,14 +69,53 @@ def test_render_tba_formats_and_errors():
         render_tba("G F a", "dot")
 
 
-def test_names_that_exports_cannot_write_are_rejected():
-    """DOT and TChecker write the TBA's name unquoted, so it must be an identifier like its locations."""
+def test_names_that_tchecker_cannot_write_are_rejected():
+    """TChecker writes the TBA's name unquoted, so it must be an identifier like its locations."""
     with pytest.raises(AutomatonError, match=r"TBA name 'x-y' is not an identifier"):
         tba_from_mitl("F a", name="x-y")
-    A = tba_from_mitl("F a")
-    for render in (tba_to_dot, tba_to_tck):
-        with pytest.raises(AutomatonError, match=r"name 'my graph' is not an identifier"):
-            render(A, name="my graph")
+    with pytest.raises(AutomatonError, match=r"name 'my graph' is not an identifier"):
+        tba_to_tck(tba_from_mitl("F a"), name="my graph")
+
+
+def _dot_statements(text: str) -> list[str]:
+    return [line.strip() for line in text.splitlines()[1:-1]]
+
+
+@pytest.mark.parametrize("name", ["my graph", "x-y", "graph", "Node", "digraph", "a\"b"])
+def test_dot_quotes_names_that_are_not_plain_identifiers(name):
+    """DOT's keywords (in any case) and names with other characters are written quoted, with escapes."""
+    quoted = '"' + name.replace("\\", "\\\\").replace('"', '\\"') + '"'
+    T = WTS(["s"], ["s"], [("s", "s", 1)])
+    assert T.to_dot(name=name).splitlines()[0] == f"digraph {quoted} {{"
+    assert tba_to_dot(tba_from_mitl("F[0,1] a"), name=name).splitlines()[0] == f"digraph {quoted} {{"
+    assert T.to_dot(name="wts").splitlines()[0] == "digraph wts {"  # plain identifiers stay as they are
+
+
+def test_dot_quotes_locations_named_like_keywords():
+    A = TBA(["node", "q1"], ["node"], [], [("node", None, (), "q1"), ("q1", None, (), "q1")], ["q1"],
+            labels={"q1": "a"})  # fmt: skip
+    lines = _dot_statements(tba_to_dot(A))
+    assert 'init0 -> "node";' in lines and '"node" -> q1 [label="true"];' in lines
+    assert not any(line.startswith("node ->") or line.startswith("-> node") for line in lines)
+
+
+def test_state_names_with_line_breaks_stay_in_their_comment():
+    """A WTS state may be any hashable; its name is written in a comment of the .tck file, on one line."""
+    W = WTS(["a\nb", "c"], ["a\nb"], [("a\nb", "c", 1), ("c", "a\nb", 1)], {"c": {"a"}})
+    text = wts_tba_to_tck(W, tba_from_mitl("F[0,1] a"))
+    declarations = ("system:", "event:", "process:", "clock:", "int:", "location:", "edge:", "sync:")
+    assert all(not line or line.startswith("#") or line.startswith(declarations) for line in text.splitlines())
+    assert any(line.startswith("# ") and "a\\nb" in line for line in text.splitlines())
+    assert '"a\\nb"' in W.to_dot()  # DOT labels too: the escape, not a raw line break
+
+
+@pytest.mark.skipif(not shutil.which("dot"), reason="Graphviz's dot is not installed")
+def test_graphviz_reads_the_quoted_names():
+    A = TBA(["node", "q1"], ["node"], [], [("node", None, (), "q1")], ["q1"], labels={"q1": "a"})
+    W = WTS(["a\nb", "graph"], ["a\nb"], [("a\nb", "graph", 1)])
+    for text in (tba_to_dot(A, name="my graph"), W.to_dot(name="edge"), tba_to_dot(tba_from_mitl("F a"), name="x-y")):
+        done = subprocess.run(["dot", "-Tsvg"], input=text, capture_output=True, text=True, check=False)
+        assert done.returncode == 0, (text, done.stderr)
 
 
 def test_disjunctive_guards_become_one_edge_per_disjunct():

@@ -241,3 +241,16 @@ def test_tba_from_mitl_stops_at_its_size_limit_with_a_clear_error():
     assert len(tba_from_mitl("F[0,1] a & F[0,2] b & F[0,3] c", max_locations=50).locations) == 27
     with pytest.raises(ValueError, match="max_locations must be a whole number >= 1, got 0"):
         tba_from_mitl("F a", max_locations=0)
+
+
+def test_tba_mappings_are_read_only():
+    """A TBA is an immutable value: label constraints, invariants and descriptions cannot be changed."""
+    import pickle
+
+    from mitlplan.automata.from_mitl import tba_from_mitl
+
+    A = tba_from_mitl("F[0,1] a")
+    for mapping in (A.labels, A.invariants, A.descriptions):
+        with pytest.raises(TypeError, match="read-only"):
+            mapping[A.locations[0]] = None
+    assert pickle.loads(pickle.dumps(A)) == A

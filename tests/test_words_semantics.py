@@ -48,6 +48,7 @@ def test_lasso_positions():
         (lambda: TimedWord.lasso(prefix=[], loop=[(set(), 0), (set(), 2)], period=2), "exceed"),
         (lambda: TimedWord.finite([({"x y"}, 0)]), r"label 'x y' is not an atom name"),
         (lambda: TimedWord.finite([({"until"}, 0)]), r"label 'until' is not an atom name .*not a keyword"),
+        (lambda: TimedWord.finite([({"a": 1}, 0)]), r"labels must be a set of atom names, got the mapping \{'a': 1\}"),
     ],
 )
 def test_word_errors(build, message):
@@ -92,6 +93,7 @@ def test_satisfaction_monitor():
         (dict(states=["a"], initial=["a"], transitions=[(["a"], "a", 1)]), r"source \['a'\] is not among"),
         (dict(states=["a"], initial=["a"], transitions=1.5), "transitions must be a list"),
         (dict(states=["a"], initial=["a"], transitions=[], labels={"a": 5}), r"labels\['a'\] must be a set"),
+        (dict(states=["a"], initial=["a"], transitions=[], labels={"a": {"p": 1}}), r"got the mapping \{'p': 1\}"),
         (dict(states="a", initial=["a"], transitions=[]), "states must be a list of states, got 'a'"),
         (dict(states=["a"], initial=["a"], transitions=[{"source": "a", "target": "a", "duration": 1, "foo": 2}]),
          r"transitions\[0\]: unknown keys \['foo'\]"),
@@ -100,3 +102,19 @@ def test_satisfaction_monitor():
 def test_wts_errors(kwargs, message):
     with pytest.raises(WTSError, match=message):
         WTS(**kwargs)
+
+
+def test_wts_labels_are_read_only(paper_wts):
+    """A WTS is an immutable value: its labels cannot be changed after it is made; it still copies and pickles."""
+    import copy
+    import pickle
+
+    with pytest.raises(TypeError, match="read-only"):
+        paper_wts.labels["s1"] = frozenset({"red"})
+    for change in (lambda m: m.update(s1={"red"}), lambda m: m.pop("s0"), lambda m: m.clear(),
+                   lambda m: m.setdefault("s2", frozenset()), lambda m: m.__delitem__("s0")):  # fmt: skip
+        with pytest.raises(TypeError, match="read-only"):
+            change(paper_wts.labels)
+    assert paper_wts.label("s0") == {"green"} and paper_wts.labels == {"s0": frozenset({"green"})}
+    for twin in (copy.deepcopy(paper_wts), pickle.loads(pickle.dumps(paper_wts)), copy.copy(paper_wts)):
+        assert twin == paper_wts and hash(twin) == hash(paper_wts) and twin.label("s0") == {"green"}

@@ -14,7 +14,9 @@ Cell ids run over the grid boxes in C order (last axis fastest) and, within a bo
 
 Boundary rule (every point of the workspace is in exactly one cell): a point belongs to the grid box given by the
 half-open rule above, and within that box to the first piece whose closure contains it (in 2-D regions before the
-background; in other dimensions the first sub-box in C order, the lower one along each axis). A point of a
+background; in other dimensions the first sub-box in C order, the lower one along each axis), each closure widened
+by ``1e-9`` times the largest cell side, so that a point of a region's edge is the region's even where the
+clipped piece, computed in floating point, misses it by a rounding error. A point of a
 polygonal workspace's boundary that runs along a grid line can have no piece in that box (the box lies outside
 there): it belongs to the first, in C order, of the other grid boxes whose closure contains it that has one.
 Pieces are convex when the regions are convex; the guarantees of the abstraction only need the cell's reference
@@ -583,16 +585,16 @@ class Decomposition(BallQueries):
         return found
 
     def _in_box(self, b: int, p: np.ndarray) -> int | None:
-        """The first cell of grid box ``b`` whose closure contains ``p`` (then within ``1e-9 h``), or None."""
+        """The first cell of grid box ``b`` whose closure, widened by ``1e-9 h``, contains ``p``, or None.
+
+        The widening makes a point on a region's edge the region's even where the clipped piece misses it by a
+        rounding error and the background piece, later in the box, contains it exactly."""
         start, count = int(self.box_start[b]), int(self.box_count[b])
         if count == 0:
             return None
         if count == 1 and start not in self.pieces:
             return start
-        for c in range(start, start + count):
-            if self._piece_contains(c, p):
-                return c
-        tol = 1e-9 * max(self.h)  # dropped slivers and rounding: the nearest piece of the box
+        tol = 1e-9 * max(self.h)  # the pieces' rounding (and dropped slivers)
         for c in range(start, start + count):
             if self._piece_contains(c, p, tol):
                 return c

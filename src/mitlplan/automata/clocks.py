@@ -1,8 +1,9 @@
 """Clock constraints of timed automata (the paper's ``Phi(C)``, Sec. timed_automata), as immutable values.
 
 ``c ~ k`` with ``~`` in ``< <= == >= >`` and an exact rational ``k >= 0`` (:class:`ClockAtom`), ``true``,
-negation, conjunction and (as the paper's own example uses it) disjunction; every constraint prints in a syntax
-that :meth:`ClockConstraint.parse` reads back. Used by :mod:`mitlplan.automata.tba`.
+negation, conjunction and (as the paper's own example uses it) disjunction; every constraint prints in the C-like
+syntax of UPPAAL's and TChecker's guards (``&&``, ``||``, ``!``, ``true``), with exact constants (``c <= 2.5``).
+Used by :mod:`mitlplan.automata.tba`.
 """
 
 from __future__ import annotations

@@ -10,7 +10,7 @@ from typing import Any
 
 from ..exact import format_fraction
 from ..wts.search import Budget
-from ..wts.wts import _dot_escape
+from ..wts.wts import _dot_escape, dot_id
 from .product import make_product
 from .tba import TBA
 
@@ -148,7 +148,7 @@ def product_to_dot(system, tba: TBA, *, max_states: int | None = 10_000, caps: s
       n1 [label="(s, q1)", peripheries=2];
     """
     p = explore_product(system, tba, max_states=max_states, caps=caps)
-    lines = [f"digraph {name} {{", "  rankdir=LR;", "  node [shape=ellipse];"]
+    lines = [f"digraph {dot_id(name)} {{", "  rankdir=LR;", "  node [shape=ellipse];"]
     for k, i in enumerate(p.initial):
         lines.append(f'  init{k} [shape=point, label=""];')
         lines.append(f"  init{k} -> n{i};")

@@ -33,7 +33,8 @@ from xml.sax.saxutils import escape
 
 from ..errors import AutomatonError
 from ..exact import common_denominator
-from ..wts.wts import WTS
+from ..wts.wts import WTS, dot_id
+from ..wts.wts import _dot_escape as _dot
 from .explicit import product_to_dot
 from .tba import IDENTIFIER, TBA, ClockAtom, label_holds
 
@@ -92,6 +93,11 @@ def _identifier(name: object) -> str:
     return name
 
 
+def _comment(text: str) -> str:
+    """``text`` on one line, for a ``#`` comment (line breaks written as ``\\n``)."""
+    return text.replace("\r\n", "\\n").replace("\n", "\\n").replace("\r", "\\n")
+
+
 def _start_name(taken: Iterable[str]) -> str:
     taken = set(taken)
     name = "start"
@@ -123,12 +129,12 @@ def tba_to_dot(tba: TBA, *, name: str | None = None) -> str:
     >>> lines[0], lines[1], lines[10]
     ('digraph eventually_within {', '  label="F[1,2] green"; labelloc=t;', '  q0 -> q0 [label="c <= 2"];')
     """
-    lines = [f"digraph {_identifier(name or tba.name)} {{", "  rankdir=LR;", "  node [shape=circle];"]
+    lines = [f"digraph {dot_id(name or tba.name)} {{", "  rankdir=LR;", "  node [shape=circle];"]
     if tba.formula is not None:
         lines.insert(1, f'  label="{_dot(str(tba.formula))}"; labelloc=t;')
     for k, q in enumerate(tba.initial):
         lines.append(f'  init{k} [shape=point, label=""];')
-        lines.append(f"  init{k} -> {q};")
+        lines.append(f"  init{k} -> {dot_id(q)};")
     for q in tba.locations:
         text = f"{q}\\n{_dot(str(tba.label(q)))}"
         inv = tba.invariant(q)
@@ -136,18 +142,14 @@ def tba_to_dot(tba: TBA, *, name: str | None = None) -> str:
             text += f"\\ninv: {_dot(str(inv))}"
         shape = ", shape=doublecircle" if q in tba.accepting else ""
         tip = f', tooltip="{_dot(tba.descriptions[q])}"' if q in tba.descriptions else ""
-        lines.append(f'  {q} [label="{text}"{shape}{tip}];')
+        lines.append(f'  {dot_id(q)} [label="{text}"{shape}{tip}];')
     for e in tba.edges:
         text = _dot(str(e.guard))
         if e.resets:
             text += "\\n" + ", ".join(f"{c} := 0" for c in sorted(e.resets))
-        lines.append(f'  {e.source} -> {e.target} [label="{text}"];')
+        lines.append(f'  {dot_id(e.source)} -> {dot_id(e.target)} [label="{text}"];')
     lines.append("}")
     return "\n".join(lines) + "\n"
-
-
-def _dot(text: str) -> str:
-    return text.replace("\\", "\\\\").replace('"', '\\"')
 
 
 # ------------------------------------------------------------------------------------------------- TChecker
@@ -266,7 +268,7 @@ def wts_tba_to_tck(wts: WTS, tba: TBA, *, name: str = "wts_tba") -> str:
     for s in wts.states:
         out = wts.successors(s)
         attrs = f"invariant: wts_y<={int(max(t.duration for t in out) * scale)}" if out else ""
-        lines.append(f"# {ids[s]} = {s!s}, label {_class_text(wts.label(s))}")
+        lines.append(f"# {ids[s]} = {_comment(str(s))}, label {_class_text(wts.label(s))}")
         lines.append(f"location:WTS:{ids[s]}{{{attrs}}}")
     for s in wts.initial:
         lines.append(f"edge:WTS:start:{ids[s]}:{events[wts.label(s) & tba.atoms]}{{}}")

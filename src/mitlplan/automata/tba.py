@@ -31,6 +31,7 @@ from dataclasses import dataclass, field
 from fractions import Fraction
 
 from ..errors import AutomatonError
+from ..frozen import FrozenDict
 from ..logic import ast
 from ..logic.simplify import evaluate_propositional, is_propositional
 from .clocks import (  # noqa: F401 - re-exported: the TBA's clock constraints
@@ -280,10 +281,10 @@ class TBA:
         object.__setattr__(self, "clocks", clocks)
         object.__setattr__(self, "edges", edges)
         object.__setattr__(self, "accepting", accepting)
-        object.__setattr__(self, "labels", labels)
-        object.__setattr__(self, "invariants", invariants)
+        object.__setattr__(self, "labels", FrozenDict(labels))
+        object.__setattr__(self, "invariants", FrozenDict(invariants))
         object.__setattr__(self, "atoms", atoms)
-        object.__setattr__(self, "descriptions", dict(self.descriptions))
+        object.__setattr__(self, "descriptions", FrozenDict(self.descriptions))
         object.__setattr__(self, "_out", {q: tuple(es) for q, es in out.items()})
         object.__setattr__(self, "_active", _active_clocks(self))
 

@@ -40,6 +40,8 @@ def _read_labels(labels: object, where: str) -> frozenset[str]:
         raise WordError(f"{where}: labels must be a set of atom names, got the string {labels!r} (write [{labels!r}])")
     if labels is None:
         return frozenset()
+    if isinstance(labels, Mapping):
+        raise WordError(f"{where}: labels must be a set of atom names, got the mapping {labels!r}")
     try:
         items = frozenset(labels)  # type: ignore[arg-type]
     except TypeError:

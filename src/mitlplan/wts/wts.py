@@ -7,6 +7,7 @@ PAPER-NOTES item 7). Its timed word is ``(L(r(0)), tau(0)) (L(r(1)), tau(1)) ...
 
 from __future__ import annotations
 
+import re
 from collections.abc import Hashable, Iterable, Mapping, Sequence
 from dataclasses import dataclass, field
 from fractions import Fraction
@@ -14,6 +15,7 @@ from typing import Any
 
 from ..errors import TimeValueError, WTSError
 from ..exact import format_fraction, to_fraction
+from ..frozen import FrozenDict
 from ..logic.ast import is_atom_name
 from ..logic.words import TimedWord
 
@@ -168,6 +170,8 @@ class WTS:
                 raise WTSError(f"labels: {s!r} is not among the states")
             if isinstance(value, str):
                 raise WTSError(f"labels[{s!r}] must be a set of atom names, got the string {value!r}")
+            if isinstance(value, Mapping):
+                raise WTSError(f"labels[{s!r}] must be a set of atom names, got the mapping {value!r}")
             try:
                 labels[s] = frozenset(value or ())
             except TypeError:
@@ -178,7 +182,7 @@ class WTS:
         object.__setattr__(self, "states", states)
         object.__setattr__(self, "initial", initial)
         object.__setattr__(self, "transitions", transitions)
-        object.__setattr__(self, "labels", labels)
+        object.__setattr__(self, "labels", FrozenDict(labels))
         object.__setattr__(self, "_out", {s: tuple(ts) for s, ts in out.items()})
         # distinct durations, keyed by (numerator, denominator): hashing Fractions is slow on large systems
         keys = {(t.duration.numerator, t.duration.denominator) for t in transitions}
@@ -470,7 +474,7 @@ class WTS:
         }
         """
         ids = {s: f"n{k}" for k, s in enumerate(self.states)}
-        lines = [f"digraph {name} {{", "  rankdir=LR;", "  node [shape=circle];"]
+        lines = [f"digraph {dot_id(name)} {{", "  rankdir=LR;", "  node [shape=circle];"]
         for k, s in enumerate(self.initial):
             lines.append(f'  init{k} [shape=point, label=""];')
             lines.append(f"  init{k} -> {ids[s]};")
@@ -570,5 +574,26 @@ class WTS:
 
 
 def _dot_escape(text: str) -> str:
-    return text.replace("\\", "\\\\").replace('"', '\\"')
+    """``text`` for the inside of a double-quoted DOT string (a line break written as the escape ``\\n``)."""
+    text = text.replace("\\", "\\\\").replace('"', '\\"')
+    return text.replace("\r\n", "\\n").replace("\n", "\\n").replace("\r", "\\n")
+
+
+_PLAIN_ID = re.compile(r"[A-Za-z_][A-Za-z0-9_]*")
+_DOT_KEYWORDS = frozenset({"node", "edge", "graph", "digraph", "subgraph", "strict"})
+
+
+def dot_id(name: object) -> str:
+    """``name`` as a DOT identifier: as it is when it is a plain identifier and not one of DOT's keywords (in any
+    case), else double-quoted.
+
+    Examples
+    --------
+    >>> dot_id("wts"), dot_id("my wts"), dot_id("graph"), dot_id("q0")
+    ('wts', '"my wts"', '"graph"', 'q0')
+    """
+    text = str(name)
+    if _PLAIN_ID.fullmatch(text) and text.lower() not in _DOT_KEYWORDS:
+        return text
+    return f'"{_dot_escape(text)}"'
 

@@ -1,0 +1,49 @@
+"""A read-only dict for the mappings that immutable values expose (a WTS's labels, a TBA's label constraints).
+
+:class:`FrozenDict` is a ``dict`` whose mutating methods raise ``TypeError``: lookups stay as fast as a dict's,
+it compares equal to a dict with the same items and prints as one, it hashes when its values do, and it copies and
+pickles.
+
+Examples
+--------
+>>> labels = FrozenDict({"s0": frozenset({"green"})})
+>>> labels["s0"], labels == {"s0": frozenset({"green"})}
+(frozenset({'green'}), True)
+>>> try:
+...     labels["s1"] = frozenset()
+... except TypeError as exc:
+...     print(exc)
+this mapping is read-only (a part of an immutable value): build a new value instead
+"""
+
+from __future__ import annotations
+
+from typing import NoReturn
+
+_READ_ONLY = "this mapping is read-only (a part of an immutable value): build a new value instead"
+
+
+class FrozenDict(dict):
+    """A ``dict`` that cannot be changed after it is made (see the module's docstring)."""
+
+    __slots__ = ()
+
+    def _refuse(self, *_args, **_kwargs) -> NoReturn:
+        raise TypeError(_READ_ONLY)
+
+    __setitem__ = __delitem__ = __ior__ = _refuse
+    clear = pop = popitem = setdefault = update = _refuse
+
+    def __hash__(self) -> int:  # type: ignore[override]
+        return hash(frozenset(self.items()))
+
+    def __reduce__(self):
+        return (type(self), (dict(self),))
+
+    def __copy__(self) -> FrozenDict:
+        return self
+
+    def __deepcopy__(self, memo: dict) -> FrozenDict:
+        import copy
+
+        return type(self)({copy.deepcopy(k, memo): copy.deepcopy(v, memo) for k, v in self.items()})
