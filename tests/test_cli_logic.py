@@ -97,6 +97,7 @@ def test_check_paper_example_verdicts(tmp_path, capsys):
     "formula, content, args, message",
     [
         ("F a", "{not json", [], "not valid JSON"),
+        ("F a", '{"prefix": [[["a"], 0]], "prefix": [[["b"], 0]]}', [], "found the key 'prefix' twice"),
         ("F a", {"prefix": [[["a"], 1], [["a"], 1]]}, [], "strictly increase"),
         ("F a", {"prefix": [[["a"], 0]], "loop": [[["a"], 1]]}, [], "period"),
         ("F a", {"prefix": [[["a"], 0]], "loop": [[["a"], 1], [["a"], 2]], "period": 1}, [], "exceed"),

@@ -97,11 +97,11 @@ def test_start_outside_workspace(base):
 def test_region_errors_name_the_region_path(base):
     outside = yaml.safe_load(yaml.safe_dump(base))
     outside["regions"][1]["box"] = [[5, 7], [0, 2]]
-    with pytest.raises(ScenarioError, match=r"^tiny\.yaml: regions\[1\]: region 'right' extends outside"):
+    with pytest.raises(ScenarioError, match=r"^tiny\.yaml: regions\.1: region 'right' extends outside"):
         _problem(outside)
     overlap = yaml.safe_load(yaml.safe_dump(base))
     overlap["regions"][1]["box"] = [[0.5, 2], [0, 2]]
-    with pytest.raises(ScenarioError, match=r"^tiny\.yaml: regions\[1\]: regions 'left' \{a\} and 'right' \{b\} "
+    with pytest.raises(ScenarioError, match=r"^tiny\.yaml: regions\.1: regions 'left' \{a\} and 'right' \{b\} "
                                             r"overlap"):  # fmt: skip
         _problem(overlap)
 
@@ -143,6 +143,14 @@ def test_other_field_errors_name_their_path(base):
         (("abstraction", "lam"), float("nan"), r"abstraction\.lam: Input should be a finite number"),
         (("workspace",), 5, r"workspace: workspace must be a box"),
         (("abstraction", "cell_size"), [1, 1, 1], r"cell_size must be one number or one per axis \(2\)"),
+        (("abstraction", "cell_size"), [1, "x"], r"^tiny\.yaml: invalid scenario\n  abstraction\.cell_size\.1: "
+                                                 r"expected a number, got 'x'$"),
+        (("abstraction", "cell_size"), {"a": 1}, r"  abstraction\.cell_size: expected a number or a list of numbers"),
+        (("workspace",), [[0, 6], [0, 2], [0]], r"^tiny\.yaml: invalid scenario\n  workspace\.2: List should have "
+                                                r"at least 2 items"),
+        (("workspace",), {"polygon": [[0, 0], [6, 0], [6]]}, r"^tiny\.yaml: workspace: vertex 2 of the polygon, \[6\]"),
+        (("workspace",), [[6, 0], [0, 2]], r"^tiny\.yaml: workspace: axis 0 interval \(6\.0, 0\.0\) must be finite"),
+        (("workspace",), {"polygon": [[0, 0], [2, 2], [2, 0], [0, 2]]}, r"^tiny\.yaml: workspace: not a valid polygon"),
     ],
 )
 def test_each_bad_value_gets_one_error_naming_its_path(base, path, value, message):
@@ -251,3 +259,30 @@ def test_a_team_needs_two_agents(base, count):
     with pytest.raises(ScenarioError, match=f"\\n  agents: a team needs at least two agents, got {count} "
                                             r"\(a single agent has no coupling: plan it with mitlplan plan on a WTS\)"):
         parse_scenario(base, source="tiny.yaml")
+
+
+@pytest.mark.parametrize("text, key", [("dt: 0.1\nlam: 0.5\ndt: 0.2\n", "dt"),
+                                       ("agents:\n  - {name: a, name: b}\n", "name")])  # fmt: skip
+def test_a_key_given_twice_is_an_error_not_the_last_one_silently(tmp_path, text, key):
+    """YAML keys are unique; PyYAML would keep the last of two silently. The file and both lines are named."""
+    path = tmp_path / "twice.yaml"
+    path.write_text(text, encoding="utf-8")
+    with pytest.raises(ScenarioError, match=rf"(?s)twice\.yaml: not valid YAML: .*found the key '{key}' twice "
+                                            rf"\(first on line \d\)") as info:  # fmt: skip
+        load_scenario(path)
+    assert str(path) in str(info.value).split("found")[1]  # the position names the file
+
+
+def test_yaml_merge_keys_may_be_overridden():
+    from mitlplan.io.results import load_yaml
+
+    assert load_yaml("base: &b {lam: 0.5, dt: 0.1}\nabstraction:\n  <<: *b\n  dt: 0.2\n")["abstraction"] == {
+        "lam": 0.5, "dt": 0.2}  # fmt: skip
+
+
+def test_a_bad_polygon_vertex_is_named(base):
+    del base["regions"][1]["box"]
+    base["regions"][1]["polygon"] = [[5, 0], [6, 0], [6]]
+    with pytest.raises(ScenarioError, match=r"^tiny\.yaml: regions\.1: vertex 2 of the polygon, \[6\], is not a "
+                                            r"point \[x, y\]$"):  # fmt: skip
+        _problem(base)

@@ -195,6 +195,21 @@ def test_solve_into_a_used_folder_leaves_no_stale_outputs(tmp_path):
     assert sorted(p.name for p in out.iterdir()) == [".mitlplan-outputs.json", "notes.txt", "plan.json"]
 
 
+def test_an_output_that_cannot_be_written_is_named_and_the_folder_keeps_one_run(tmp_path, capsys):
+    """A write that fails after plan.json: the message names the file, and the folder's record lists what this
+    run wrote (the earlier run's trajectories are not left beside the new plan)."""
+    out = tmp_path / "out"
+    assert main(["solve", str(EXAMPLES / "two_agents.yaml"), "--out", str(out), "-q"]) == 0
+    (out / "trajectories.csv").unlink()
+    (out / "trajectories.csv").mkdir()  # now trajectories.csv cannot be written
+    capsys.readouterr()
+    assert main(["solve", str(EXAMPLES / "two_agents.yaml"), "--out", str(out), "-q"]) == 2
+    err = capsys.readouterr().err
+    assert f"--out {out}: cannot write {out / 'trajectories.csv'}" in err and "written before it: plan.json" in err
+    assert "Traceback" not in err
+    assert json.loads((out / ".mitlplan-outputs.json").read_text())["files"] == ["plan.json"]
+
+
 def test_solve_never_removes_files_it_did_not_write(tmp_path):
     """Only the files listed in the folder's manifest (written by an earlier solve) are removed."""
     out = tmp_path / "project"

@@ -3,7 +3,6 @@
 from __future__ import annotations
 
 import argparse
-import json
 import logging
 import math
 import sys
@@ -35,19 +34,19 @@ def _read_structured(path: str) -> object:
     file = Path(path)
     if not file.exists():
         raise MitlplanError(f"file {path!r} does not exist")
-    from .io.results import read_text
+    from .io.results import load_json, load_yaml, read_text
 
     text = read_text(file, MitlplanError)
     if file.suffix.lower() in (".yaml", ".yml"):
         import yaml
 
         try:
-            return yaml.safe_load(text)
+            return load_yaml(text, name=path)
         except yaml.YAMLError as exc:
             raise MitlplanError(f"{path}: not valid YAML: {exc}") from None
     try:
-        return json.loads(text)
-    except json.JSONDecodeError as exc:
+        return load_json(text)
+    except ValueError as exc:  # json.JSONDecodeError is one
         raise MitlplanError(f"{path}: not valid JSON: {exc}") from None
 
 
@@ -147,13 +146,23 @@ def _write_outputs(plan, out: str, *, figures: bool, title: str | None = None) -
     from .io.results import write_json_atomic, write_text_atomic
 
     folder = Path(out)
-    written = [str(write_json_atomic(folder / "plan.json", plan.to_json()))]
-    if plan.simulation is not None:
-        written.append(str(write_text_atomic(folder / "trajectories.csv", plan.trajectories_csv())))
-    if figures and plan.status == "solved":
-        from .viz.report import write_figures
+    written: list[str] = []
+    try:
+        written.append(str(write_json_atomic(folder / "plan.json", plan.to_json())))
+        if plan.simulation is not None:
+            written.append(str(write_text_atomic(folder / "trajectories.csv", plan.trajectories_csv())))
+        if figures and plan.status == "solved":
+            from .viz.report import write_figures
 
-        written += [str(p) for p in write_figures(plan, folder, title=title)]
+            written += [str(p) for p in write_figures(plan, folder, title=title)]
+    except OSError as exc:  # the folder keeps only this run's files, and their record (best effort)
+        try:
+            _remove_stale_outputs(folder, {Path(p).name for p in written})
+        except OSError:
+            pass
+        where = exc.filename or out
+        done = f"; written before it: {', '.join(Path(p).name for p in written)}" if written else ""
+        raise MitlplanError(f"--out {out}: cannot write {where} ({exc.strerror or exc}){done}") from None
     _remove_stale_outputs(folder, {Path(p).name for p in written})
     return written
 

@@ -262,7 +262,10 @@ def decompose(workspace: object, regions: Iterable[Region] = (), *, dmax: object
             raise GeometryError(f"dmax must be a finite number > 0, got {dmax!r}") from None
         if not math.isfinite(d) or d <= 0:
             raise GeometryError(f"dmax must be a finite number > 0, got {dmax!r}")
-    ws_poly, ws_iv = _as_geometry(workspace, "workspace")
+    try:
+        ws_poly, ws_iv = _as_geometry(workspace, "workspace")
+    except GeometryError as exc:
+        raise GeometryError(str(exc), workspace=True) from None
     dim = 2 if ws_poly is not None else len(ws_iv)  # type: ignore[arg-type]
     if ws_poly is not None:
         b = ws_poly.bounds

@@ -45,8 +45,9 @@ from .balls import BallQueries
 class GeometryError(MitlplanError, ValueError):
     """A workspace, region or point that does not fit a cell decomposition (the message names it).
 
-    ``regions`` holds the positions (in the list given to :func:`decompose`) of the regions at fault, if any, so
-    that a scenario file can name the path of the bad value.
+    ``regions`` holds the positions (in the list given to :func:`decompose`) of the regions at fault, if any, and
+    ``workspace`` is True when the workspace's own geometry is, so that a scenario file can name the path of the bad
+    value.
 
     Examples
     --------
@@ -62,9 +63,10 @@ class GeometryError(MitlplanError, ValueError):
     (0,) | region regions[0] extends outside the workspace (area 1 of 2 outside)
     """
 
-    def __init__(self, *args: object, regions: tuple[int, ...] = ()) -> None:
+    def __init__(self, *args: object, regions: tuple[int, ...] = (), workspace: bool = False) -> None:
         super().__init__(*args)
         self.regions = tuple(regions)
+        self.workspace = workspace
 
 
 def service_set(services: Iterable[str], what: str) -> frozenset[str]:

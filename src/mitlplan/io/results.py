@@ -150,3 +150,73 @@ def write_json_atomic(path: str | os.PathLike, data: object) -> Path:
     }
     """
     return write_text_atomic(path, json.dumps(data, indent=2, sort_keys=False) + "\n")
+
+
+def load_yaml(text: str, *, name: str | None = None) -> object:
+    """``yaml.safe_load`` that refuses a mapping with the same key twice (YAML says keys are unique; PyYAML would
+    keep the last silently): a ``yaml.YAMLError`` naming the key and both lines. ``name`` (the file) is what the
+    errors' positions name.
+
+    Examples
+    --------
+    >>> load_yaml("dt: 0.1\\nlam: 0.5")
+    {'dt': 0.1, 'lam': 0.5}
+    >>> try:
+    ...     load_yaml("dt: 0.1\\nlam: 0.5\\ndt: 0.2")
+    ... except Exception as exc:
+    ...     print(type(exc).__name__, "|", exc.problem)
+    ConstructorError | found the key 'dt' twice (first on line 1)
+    """
+    import yaml
+
+    class UniqueKeyLoader(yaml.SafeLoader):
+        pass
+
+    def mapping(loader: yaml.SafeLoader, node: yaml.MappingNode, deep: bool = False) -> dict:
+        first: dict = {}
+        for key_node, _value in node.value:
+            if key_node.tag == "tag:yaml.org,2002:merge":  # `<<: *base` may be overridden by the keys after it
+                continue
+            key = loader.construct_object(key_node, deep=True)
+            try:
+                line = first.get(key)
+            except TypeError:  # an unhashable key: the constructor below says so
+                continue
+            if line is not None:
+                raise yaml.constructor.ConstructorError(
+                    "while reading a mapping", node.start_mark, f"found the key {key!r} twice (first on line {line})",
+                    key_node.start_mark,
+                )
+            first[key] = key_node.start_mark.line + 1
+        return loader.construct_mapping(node, deep=deep)
+
+    UniqueKeyLoader.add_constructor(yaml.resolver.BaseResolver.DEFAULT_MAPPING_TAG, mapping)
+    loader = UniqueKeyLoader(text)
+    if name is not None:
+        loader.name = name
+    try:
+        return loader.get_single_data()
+    finally:
+        loader.dispose()
+
+
+def load_json(text: str) -> object:
+    """``json.loads`` that refuses an object with the same key twice (a ``ValueError`` naming the key).
+
+    Examples
+    --------
+    >>> load_json('{"a": 1, "a": 2}')
+    Traceback (most recent call last):
+    ...
+    ValueError: found the key 'a' twice in one object
+    """
+
+    def unique(pairs: list) -> dict:
+        out: dict = {}
+        for key, value in pairs:
+            if key in out:
+                raise ValueError(f"found the key {key!r} twice in one object")
+            out[key] = value
+        return out
+
+    return json.loads(text, object_pairs_hook=unique)

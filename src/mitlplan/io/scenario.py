@@ -10,12 +10,22 @@ from pathlib import Path
 from typing import Annotated, Any, Literal
 
 import yaml
-from pydantic import BaseModel, BeforeValidator, ConfigDict, Field, ValidationError, field_validator, model_validator
+from pydantic import (
+    BaseModel,
+    BeforeValidator,
+    ConfigDict,
+    Discriminator,
+    Field,
+    Tag,
+    ValidationError,
+    field_validator,
+    model_validator,
+)
 from pydantic_core import InitErrorDetails, PydanticCustomError
 
 from ..errors import MitlplanError, ScenarioError
 from ..exact import to_fraction
-from .results import read_text
+from .results import load_yaml, read_text
 
 
 def _number(value: object) -> object:
@@ -43,6 +53,35 @@ Real = Annotated[float, BeforeValidator(_number)]
 Count = Annotated[int, BeforeValidator(_count)]
 Point = list[Number]
 Interval1D = Annotated[list[Number], Field(min_length=2, max_length=2)]
+
+# A key that takes one of several forms is a union chosen by the value's type (a discriminated union), so a bad
+# value gets the errors of the form it was written in, not one per form; the forms' tags start with _FORM, and
+# _format_errors leaves them out of the path.
+_FORM = "form:"
+
+
+def _cell_size_form(value: object) -> str | None:
+    if isinstance(value, list | tuple):
+        return _FORM + "per axis"
+    return _FORM + "number" if isinstance(value, int | float | str) and not isinstance(value, bool) else None
+
+
+def _workspace_form(value: object) -> str | None:
+    if isinstance(value, list | tuple):
+        return _FORM + "box"
+    return _FORM + "polygon" if isinstance(value, dict) and set(value) == {"polygon"} else None
+
+
+CellSize = Annotated[
+    Annotated[Number, Tag(_FORM + "number")] | Annotated[list[Number], Tag(_FORM + "per axis")],
+    Discriminator(_cell_size_form, custom_error_type="cell_size_form",
+                  custom_error_message="expected a number or a list of numbers (one per axis)"),
+]  # fmt: skip
+Workspace = Annotated[
+    Annotated[list[Interval1D], Tag(_FORM + "box")]
+    | Annotated[dict[Literal["polygon"], list[Point]], Tag(_FORM + "polygon")],
+    Discriminator(_workspace_form),
+]
 
 
 class _Strict(BaseModel):
@@ -144,7 +183,7 @@ class AbstractionSpec(_Strict):
     lam: Real = Field(ge=0, lt=1, allow_inf_nan=False,
                       description="share of v_max left for the free part of the transition law")  # fmt: skip
     dt: str  # exact text ("1/10"), written by _exact_dt from a number or a text
-    cell_size: Number | list[Number] | None = None
+    cell_size: CellSize | None = None
     dmax: Number | None = None
     mode: Literal["certified", "practical"] = "practical"
     R: Number | None = Field(default=None, gt=0, allow_inf_nan=False)
@@ -207,7 +246,7 @@ class ScenarioSpec(_Strict):
     """
     name: str = "scenario"
     description: str = ""
-    workspace: list[Interval1D] | dict[Literal["polygon"], list[Point]]
+    workspace: Workspace
     regions: list[RegionSpec] = Field(default_factory=list)
     agents: list[AgentSpec]
     edges: list[Annotated[list[str], Field(min_length=2, max_length=2)]] = Field(default_factory=list)
@@ -252,7 +291,10 @@ def _polygon(points: list):
     """A shapely polygon from the ``polygon:`` key's vertices (never read as a box, whatever their number)."""
     from shapely.geometry import Polygon
 
-    if len(points) < 3 or any(len(p) != 2 for p in points):
+    bad = next((k for k, p in enumerate(points) if len(p) != 2), None)
+    if bad is not None:
+        raise ValueError(f"vertex {bad} of the polygon, {points[bad]!r}, is not a point [x, y]")
+    if len(points) < 3:
         raise ValueError(f"a polygon needs >= 3 vertices [x, y], got {points!r}")
     return Polygon([tuple(float(c) for c in p) for p in points])
 
@@ -267,7 +309,7 @@ def _format_errors(exc: ValidationError, source: str, data: dict | None = None) 
             names[k] = agent["name"]
     lines = []
     for err in exc.errors():
-        loc = err["loc"]
+        loc = tuple(p for p in err["loc"] if not (isinstance(p, str) and p.startswith(_FORM)))
         path = ".".join(str(p) for p in loc) or "(top level)"
         msg = err["msg"].removeprefix("Value error, ")
         if err["type"] == "extra_forbidden":
@@ -380,7 +422,7 @@ class Scenario:
                               _polygon(spec.workspace["polygon"]))  # fmt: skip
             regions = []
             for k, r in enumerate(spec.regions):
-                where = f"regions[{k}]"
+                where = f"regions.{k}"
                 shape = Box(r.box) if r.box is not None else _polygon(r.polygon)
                 regions.append(Region(shape, r.services, name=r.name))
             where = "abstraction"
@@ -404,9 +446,13 @@ class Scenario:
         except ScenarioError as exc:
             raise ScenarioError(f"{self.source}: {exc}") from None
         except (MitlplanError, ValueError) as exc:
+            message = str(exc)
             if where == "abstraction" and getattr(exc, "regions", ()):  # a region at fault: name its path
-                where = f"regions[{exc.regions[-1]}]"
-            raise ScenarioError(f"{self.source}: {where}: {exc}") from None
+                where = f"regions.{exc.regions[-1]}"
+            elif where == "abstraction" and getattr(exc, "workspace", False):  # the workspace's geometry
+                where = "workspace"
+                message = message.removeprefix("workspace: ").removeprefix("workspace is ").removeprefix("workspace ")
+            raise ScenarioError(f"{self.source}: {where}: {message}") from None
 
     def synthesis_options(self) -> dict:
         """The synthesis options as keyword arguments for :func:`mitlplan.team.plan.synthesize`.
@@ -515,7 +561,7 @@ def load_scenario(path: str | Path) -> Scenario:
         raise ScenarioError(f"scenario file {str(path)!r} does not exist")
     text = read_text(file, ScenarioError)
     try:
-        data = yaml.safe_load(text)
+        data = load_yaml(text, name=str(path))
     except yaml.YAMLError as exc:
         raise ScenarioError(f"{path}: not valid YAML: {exc}") from None
     return parse_scenario(data, source=str(path))
