@@ -88,3 +88,10 @@ def test_helpers():
 def test_bounds_and_depths_that_fail_give_one_syntax_error(text, message):
     with pytest.raises(MITLSyntaxError, match=message):
         parse_mitl(text)
+
+
+@pytest.mark.parametrize("value", [None, 3, b"F a", ["F a"]])
+def test_a_formula_that_is_not_text_is_a_syntax_error_and_a_type_error(value):
+    with pytest.raises(MITLSyntaxError, match=rf"a formula must be a string, got {type(value).__name__}") as info:
+        parse_mitl(value)
+    assert isinstance(info.value, TypeError) and isinstance(info.value, ValueError)

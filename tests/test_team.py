@@ -922,10 +922,13 @@ def test_cli_solve_infeasible_and_bad_scenario(tmp_path, capsys):
     assert "\n  edges.0: names 'nobody', which is not an agent (r1, r2)" in capsys.readouterr().err
 
 
-def test_cli_demo(tmp_path):
+def test_cli_demo(tmp_path, capsys):
     out = tmp_path / "demo"
-    assert main(["demo", "--out", str(out), "--no-figures"]) == 0
+    assert main(["demo", "--out", str(out), "--no-figures", "-q"]) == 0
     assert (out / "plan.json").exists() and (out / "trajectories.csv").exists()
+    rows = {line.split()[0]: line for line in capsys.readouterr().out.splitlines() if line.startswith("a")}
+    for name, paper in (("a1", "1.2 s (6 dt)"), ("a2", "1.2 s (6 dt)"), ("a3", "1 s (5 dt)")):  # the paper's times
+        assert rows[name].split(None, 2)[2].count(" dt)") == 2 and paper in rows[name]
 
 
 @pytest.mark.parametrize("transitions", ["paper", "flow"])

@@ -270,12 +270,16 @@ def _cmd_demo(args: argparse.Namespace) -> int:
     with search_progress("solving the paper's example", quiet=args.quiet) as progress:
         plan = synthesize(problem, progress=progress, **scenario.synthesis_options())
     print(f"status: {plan.status} ({plan.method}); verified: {plan.verified}")
-    print(f"{'agent':<6} {'formula':<20} {'met at':>8} {'paper':>8} {'max |v|/v_max':>14}")
+    print(f"{'agent':<6} {'formula':<20} {'met at':>13} {'paper':>13} {'max |v|/v_max':>14}")
+
+    def at(t) -> str:  # a time and its number of steps
+        return f"{format_fraction(t)} s ({format_fraction(t / problem.dt)} dt)"
+
     for rep in plan.agents:
-        met = "-" if rep.met_time is None else f"{format_fraction(rep.met_time)} s"
+        met = "-" if rep.met_time is None else at(rep.met_time)
         paper = PAPER_REPORTED_STEPS.get(rep.name)
-        paper_text = "-" if paper is None else f"{format_fraction(paper * problem.dt)} s"
-        print(f"{rep.name:<6} {str(rep.formula):<20} {met:>8} {paper_text:>8} {rep.max_input_ratio:>14.3f}")
+        paper_text = "-" if paper is None else at(paper * problem.dt)
+        print(f"{rep.name:<6} {str(rep.formula):<20} {met:>13} {paper_text:>13} {rep.max_input_ratio:>14.3f}")
     for failure in plan.verification:
         print(f"check failed: {failure}")
     seconds = plan.stats.get("stage_seconds", {})

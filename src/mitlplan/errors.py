@@ -80,6 +80,22 @@ class MITLSyntaxError(MitlplanError, ValueError):
         super().__init__(message)
 
 
+class FormulaTypeError(MITLSyntaxError, TypeError):
+    """A formula given as something other than text (``parse_mitl(None)``): both a :class:`MITLSyntaxError` (a
+    ``ValueError``, like every formula that does not parse) and a ``TypeError``, as Python's own functions raise
+    for an argument of the wrong type.
+
+    Examples
+    --------
+    >>> from mitlplan import parse_mitl
+    >>> try:
+    ...     parse_mitl(3)
+    ... except TypeError as exc:
+    ...     print(type(exc).__name__, isinstance(exc, ValueError), "|", exc)
+    FormulaTypeError True | a formula must be a string, got int
+    """
+
+
 class TimeValueError(MitlplanError, ValueError):
     """A time, duration or interval endpoint that is not a valid exact non-negative number.
 

@@ -13,7 +13,7 @@ from importlib import resources
 from lark import Lark, Token, Transformer, v_args
 from lark.exceptions import UnexpectedCharacters, UnexpectedEOF, UnexpectedInput, UnexpectedToken, VisitError
 
-from ..errors import MITLSyntaxError
+from ..errors import FormulaTypeError, MITLSyntaxError
 from ..exact import to_fraction
 from . import ast
 
@@ -173,7 +173,7 @@ def parse_mitl(text: str) -> ast.Formula:
     MITLSyntaxError 7
     """
     if not isinstance(text, str):
-        raise MITLSyntaxError(f"a formula must be a string, got {type(text).__name__}")
+        raise FormulaTypeError(f"a formula must be a string, got {type(text).__name__}")
     if not text.strip():
         raise MITLSyntaxError("empty formula; expected a formula such as 'F[0,1] green'", text=text, position=0)
     try:
