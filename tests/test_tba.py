@@ -254,3 +254,31 @@ def test_tba_mappings_are_read_only():
         with pytest.raises(TypeError, match="read-only"):
             mapping[A.locations[0]] = None
     assert pickle.loads(pickle.dumps(A)) == A
+
+
+def _constraints():
+    atoms = st.builds(ClockAtom, st.sampled_from(["c", "d", "x_1"]), st.sampled_from(["<", "<=", "==", ">=", ">"]),
+                      small_rationals())  # fmt: skip
+    leaves = st.one_of(atoms, st.just(TRUE), st.just(FALSE))
+    return st.recursive(leaves, lambda inner: st.one_of(st.builds(lambda a, b: a & b, inner, inner),
+                                                        st.builds(lambda a, b: a | b, inner, inner),
+                                                        st.builds(lambda a: ~a, inner)), max_leaves=8)  # fmt: skip
+
+
+@given(_constraints(), st.fixed_dictionaries({name: small_rationals() for name in ("c", "d", "x_1")}))
+def test_clock_constraints_print_and_parse_back(g, valuation):
+    """``str`` of a clock constraint is text that parse_clock_constraint reads back to the same value."""
+    from mitlplan.automata.clock_parser import parse_clock_constraint
+
+    back = parse_clock_constraint(str(g))
+    assert back == g and str(back) == str(g) and back.holds(valuation) == g.holds(valuation)
+
+
+@pytest.mark.parametrize("text, message", [("c <= ", "at position 5: expected a constant"),
+                                           ("c ~ 1", "expected a comparison"), ("c < 1 &&", "at position 8"),
+                                           ("c < -1", "expected a constant"), ("1 < c", "expected")])  # fmt: skip
+def test_bad_clock_constraint_text(text, message):
+    from mitlplan.automata.clock_parser import parse_clock_constraint
+
+    with pytest.raises(AutomatonError, match=message):
+        parse_clock_constraint(text)

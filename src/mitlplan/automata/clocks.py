@@ -2,8 +2,9 @@
 
 ``c ~ k`` with ``~`` in ``< <= == >= >`` and an exact rational ``k >= 0`` (:class:`ClockAtom`), ``true``,
 negation, conjunction and (as the paper's own example uses it) disjunction; every constraint prints in the C-like
-syntax of UPPAAL's and TChecker's guards (``&&``, ``||``, ``!``, ``true``), with exact constants (``c <= 2.5``).
-Used by :mod:`mitlplan.automata.tba`.
+syntax of UPPAAL's and TChecker's guards (``&&``, ``||``, ``!``, ``true``), with exact constants (``c <= 2.5``),
+which :func:`mitlplan.automata.clock_parser.parse_clock_constraint` reads back. Used by
+:mod:`mitlplan.automata.tba`.
 """
 
 from __future__ import annotations
