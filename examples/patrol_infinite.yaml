@@ -1,5 +1,6 @@
 # Infinite-horizon patrol (horizon: null): each agent visits both ends of the corridor again and again.
-# The plan is a lasso (prefix + loop), found by the centralized product with a Buechi breakpoint.
+# The plan is a lasso (prefix + loop): strategy auto plans a prefix by best response, then a loop back to the
+# prefix's end (mitlplan solve prints which); the centralized product with a Buechi breakpoint is the complete fallback.
 name: patrol_infinite
 description: Two coupled agents patrolling a 4 x 1 corridor forever.
 workspace: [[0, 4], [0, 1]]

@@ -347,3 +347,17 @@ def test_points_on_a_region_edge_belong_to_the_region():
                 assert "a" in dec.labels(dec.find_cell(p)), p
     assert checked > 150
     assert "a" in dec.labels(dec.find_cell((0.95, 0.25)))  # on the lower edge; the background piece holds it exactly
+
+
+def test_a_decomposition_pickles_and_copies():
+    """Decompositions (and so problems) cross process boundaries, e.g. for parallel parameter sweeps."""
+    import copy
+    import pickle
+
+    dec = decompose([(0, 4), (0, 2)], [Region([(0.2, 0.2), (1.7, 0.3), (0.9, 1.8)], {"a"})], cell_size=1)
+    points = np.random.default_rng(3).random((200, 2)) * [4, 2]
+    for twin in (pickle.loads(pickle.dumps(dec)), copy.deepcopy(dec)):
+        assert twin.n_cells == dec.n_cells and set(twin.pieces) == set(dec.pieces)
+        assert [twin.find_cell(p) for p in points] == [dec.find_cell(p) for p in points]
+        with pytest.raises(TypeError, match="read-only"):
+            twin.pieces[0] = None

@@ -44,7 +44,7 @@ def test_unknown_key_top_level(base):
 
 def test_unknown_key_nested(base):
     base["agents"][1]["colour"] = "red"
-    with pytest.raises(ScenarioError, match=r"agents\.1\.colour: unknown key"):
+    with pytest.raises(ScenarioError, match=r"agents\.r2\.colour: unknown key"):
         parse_scenario(base, source="tiny.yaml")
 
 
@@ -170,7 +170,7 @@ def test_agents_are_named_in_schema_errors_and_a_flat_box_is_one_error(base):
         parse_scenario(base, source="tiny.yaml")
     lines = str(info.value).splitlines()[1:]
     assert lines == ["  regions.0.box: a box is one [lo, hi] pair per axis, e.g. [[0, 2], [0, 1]], got [0, 1, 0, 2]",
-                     "  agents.1.formula: Field required (agent r2)"]
+                     "  agents.r2.formula: Field required"]
 
 
 def test_numbers_from_yaml_text_and_tuples_from_python(base):
@@ -205,7 +205,7 @@ def test_agent_names_services_timeouts_and_unreadable_files(base, tmp_path):
         parse_scenario(bad)
     text = str(info.value)
     assert "agents.0.name: an agent name must be non-empty printable text" in text
-    assert "agents.1.services: service 'F a' is not an atom name" in text
+    assert "agents.r2.services: service 'F a' is not an atom name" in text
     assert "synthesis.timeout: Input should be a finite number" in text
     binary = tmp_path / "binary.yaml"
     binary.write_bytes(b"name: \xff\xfe")

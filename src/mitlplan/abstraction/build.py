@@ -8,13 +8,13 @@ from __future__ import annotations
 import math
 from collections.abc import Iterable, Sequence
 from dataclasses import dataclass
-from types import MappingProxyType
 
 import numpy as np
 import shapely
 from shapely.geometry import Polygon, box
 from shapely.validation import explain_validity
 
+from ..frozen import FrozenDict
 from ..logic.ast import is_atom_name
 from .decomposition import Decomposition, GeometryError, _diameter, _polygons, _reference_point
 
@@ -312,7 +312,7 @@ def decompose(workspace: object, regions: Iterable[Region] = (), *, dmax: object
         dim=dim, lo=tuple(map(float, lo)), hi=tuple(map(float, hi)), shape=tuple(int(v) for v in n),
         h=tuple(map(float, h)), dmax=d, workspace=ws_poly, regions=regions, label_sets=label_sets,
         box_start=box_start, box_count=box_count, cell_box=cell_box, cell_label=cell_label, centres=centres,
-        diameters=diameters, pieces=MappingProxyType(pieces), workspace_is_box=ws_iv is not None,
+        diameters=diameters, pieces=FrozenDict(pieces), workspace_is_box=ws_iv is not None,
     )
 
 

@@ -300,22 +300,24 @@ def _polygon(points: list):
 
 
 def _format_errors(exc: ValidationError, source: str, data: dict | None = None) -> str:
-    """One line per error, ``path: message``; under ``agents.<k>`` the agent's ``name`` is added when the file gives
-    one (the problem's own errors name agents: ``agents.r2.start``)."""
+    """One line per error, ``path: message``; under ``agents`` the path names the agent (``agents.r2.start``, as the
+    problem's own errors do) when the file gives it a name of its own, else its position (``agents.1``)."""
     names = {}
     agents = (data or {}).get("agents")
     for k, agent in enumerate(agents if isinstance(agents, list) else []):
-        if isinstance(agent, dict) and isinstance(agent.get("name"), str):
+        if isinstance(agent, dict) and isinstance(agent.get("name"), str) and agent["name"].strip():
             names[k] = agent["name"]
+    unique = {k: n for k, n in names.items()
+              if list(names.values()).count(n) == 1 and n.isprintable() and not n.isdigit()}  # fmt: skip
     lines = []
     for err in exc.errors():
         loc = tuple(p for p in err["loc"] if not (isinstance(p, str) and p.startswith(_FORM)))
+        if len(loc) > 2 and loc[0] == "agents" and loc[1] in unique and loc[2] != "name":
+            loc = ("agents", unique[loc[1]], *loc[2:])
         path = ".".join(str(p) for p in loc) or "(top level)"
         msg = err["msg"].removeprefix("Value error, ")
         if err["type"] == "extra_forbidden":
             msg = "unknown key (not part of the scenario format; see docs/scenarios.md)"
-        if len(loc) > 1 and loc[0] == "agents" and loc[1] in names:
-            msg += f" (agent {names[loc[1]]})"
         lines.append(f"  {path}: {msg}")
     if isinstance(data, dict) and {"states", "transitions"} <= data.keys() and "workspace" not in data:
         lines.append("  (this looks like a weighted transition system, which `mitlplan plan FILE FORMULA` plans; a "
