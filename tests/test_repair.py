@@ -116,8 +116,11 @@ def test_auto_goes_on_to_the_integer_program_when_repair_finds_nothing(monkeypat
     import mitlplan.team.synthesis as synthesis
 
     monkeypatch.setattr(synthesis, "repair", lambda *args, **kwargs: SynthesisOutcome(None, "consistency repair"))
+    # the order is under test, not the speed: the program's own cap (10 s; it needs 8.6 s on this 2-core machine
+    # under load) raised, so that a slower machine does not turn the answer into the product search's
+    monkeypatch.setattr(synthesis, "_AUTO_MILP_SECONDS", 150.0)
     problem = parse_scenario(_spread_star(6, "flow"), source="star6.yaml").problem()
-    plan = synthesize(problem, timeout=120)
+    plan = synthesize(problem, timeout=400)
     _check_plan(problem, plan)
     assert plan.method == "integer program (HiGHS)"
     tried = [(a["strategy"], a["found"]) for a in plan.stats["attempts"]]
