@@ -381,3 +381,42 @@ def test_report_of_a_plan_with_flow_transitions(tmp_path):
     report.write_figures(plan, tmp_path, animation=False)
     page = (tmp_path / "report.html").read_text()
     assert "flow (neighbours frozen)" in page and "certify the paper's transitions only" in page
+
+
+def _texts(fig) -> list[str]:
+    return [t.get_text() for ax in fig.axes for t in ax.texts] + [ax.get_title() for ax in fig.axes]
+
+
+def test_every_result_value_has_a_plot_method(paper_plan):
+    """DESIGN.md: result objects have ``.plot()`` delegating to viz. Each returns a Figure whose texts show what
+    the value is (states and labels, guards, agents, durations), also for the smallest values."""
+    from mitlplan import WTS, CoupledSystem, find_accepting_run, parse_mitl, search_accepting_run, tba_from_mitl
+
+    T = WTS(["a", "b"], ["a"], [("a", "b", 1), ("b", "a", 2), ("b", "b", "0.5")], {"b": {"g"}})
+    run = find_accepting_run(T, parse_mitl("G F g"))
+    cases = [
+        (run, ["G F g  (cost 1.5)", "g"]),
+        (search_accepting_run(T, parse_mitl("F[0,2] g"), horizon=2), ["F[0,2] g  (cost 1)"]),
+        (find_accepting_run(WTS(["s"], ["s"], [("s", "s", 1)]), parse_mitl("true"), horizon=0), ["true  (cost 0)"]),
+        (T, ["a", "b\n{g}", "1", "2", "0.5"]),
+        (WTS(["s"], ["s"], []), ["s"]),
+        (tba_from_mitl("F[0.5,1.7] green & G !red"), ["F[0.5,1.7] green & G !red", "c0 < 1.7"]),
+        (tba_from_mitl("true"), []),
+        (CoupledSystem(3, [(0, 1), (1, 2)], v_max=10), ["1\n(N=2)", "0\n(N=1)"]),
+        (paper_plan.problem.decomposition, ["green", "orange"]),
+        (paper_plan.simulation, []),
+    ]
+    for value, expected in cases:
+        fig = value.plot()
+        try:
+            texts = _texts(fig)
+            assert all(any(e == t or e in t.splitlines() or e == t.split("  |")[0] for t in texts) for e in expected), (
+                type(value).__name__, expected, texts)  # fmt: skip
+        finally:
+            plots.close(fig)
+    problem = paper_plan.problem
+    fig = paper_plan.simulation.plot(names=list(problem.names), decomposition=problem.decomposition)
+    assert [t.get_text() for t in fig.axes[0].get_legend().get_texts()][-3:] == ["a1", "a2", "a3"]
+    plots.close(fig)
+    with pytest.raises(ValueError, match="the search found no run"):
+        search_accepting_run(T, parse_mitl("G !g & F g")).plot()

@@ -38,3 +38,37 @@ def lazy_attributes(package: str, table: Mapping[str, str], namespace: Mapping[s
         return sorted(set(namespace) | set(table))
 
     return __getattr__, __dir__
+
+
+def plot_method(function: str, what: str, *, module: str = "mitlplan.viz.objects") -> Callable:
+    """A ``plot(self, ax=None, **kwargs)`` method that draws ``self`` with ``module.function`` (imported on the
+    first call, so that values do not import matplotlib), for the values whose ``.plot()`` delegates to viz.
+
+    Examples
+    --------
+    >>> class Value:
+    ...     plot = plot_method("plot_wts", "the system as a graph")
+    >>> Value.plot.__doc__.splitlines()[0]
+    'Draw the system as a graph with matplotlib.'
+    """
+
+    def plot(self, ax=None, **kwargs):
+        return getattr(importlib.import_module(module), function)(self, ax, **kwargs)
+
+    plot.__doc__ = f"""Draw {what} with matplotlib.
+
+        Drawn by :func:`{module}.{function}`, which takes the keyword arguments.
+
+        Parameters
+        ----------
+        ax : matplotlib.axes.Axes, optional
+            Draw into these axes.
+        **kwargs
+            Passed on to :func:`{module}.{function}`.
+
+        Returns
+        -------
+        matplotlib.figure.Figure
+            The figure.
+        """
+    return plot

@@ -38,6 +38,7 @@ import shapely
 from shapely.geometry import Point, Polygon, box
 from shapely.ops import polylabel
 
+from .._lazy import plot_method
 from ..errors import MitlplanError
 from .balls import BallQueries
 
@@ -614,6 +615,9 @@ class Decomposition(BallQueries):
                 near.add(k + 1)
             per_axis.append(sorted(near))
         return [int(np.ravel_multi_index(idx, self.shape)) for idx in itertools.product(*per_axis)]
+
+    plot = plot_method("plot_decomposition", "the decomposition (regions in their colours, cells; 2-D)",
+                       module="mitlplan.viz.plots")
 
     def cell_at(self, point: Sequence[float]) -> int:
         """The id of the cell containing ``point`` (boundary rule in the module docstring); error outside.

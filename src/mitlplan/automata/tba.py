@@ -30,6 +30,7 @@ from collections.abc import Iterable, Mapping
 from dataclasses import dataclass, field
 from fractions import Fraction
 
+from .._lazy import plot_method
 from ..errors import AutomatonError
 from ..frozen import FrozenDict
 from ..logic import ast
@@ -500,6 +501,8 @@ class TBA:
         from .product import accepts  # lazy: product imports this module
 
         return accepts(self, word, **options)
+
+    plot = plot_method("plot_tba", "the automaton as a graph (label constraints, guards, resets)")
 
     def __str__(self) -> str:
         lines = [f"TBA {self.name}: {len(self.locations)} locations, clocks {{{', '.join(self.clocks)}}}"]

@@ -22,6 +22,7 @@ from fractions import Fraction
 import numpy as np
 import shapely
 
+from .._lazy import plot_method
 from ..abstraction.decomposition import Decomposition
 from ..abstraction.transitions import AgentAbstraction, TransitionError, read_lam_dt
 from ..dynamics.bounds import ParameterReport, check_parameters
@@ -96,6 +97,8 @@ class SimulationResult:
     certificate: ParameterReport | None
     program_bound: float | None = None
     exits: tuple[tuple[int, int, float], ...] = ()  # (step, agent, first time) where a path leaves the workspace
+
+    plot = plot_method("plot_simulation", "the trajectories (2-D: paths and samples; else coordinates against time)")
 
     @property
     def max_input_ratio(self) -> np.ndarray:

@@ -14,6 +14,7 @@ from dataclasses import dataclass, field
 
 import numpy as np
 
+from .._lazy import plot_method
 from .graph import GraphError, check_connected, incidence_matrix, read_edges, read_names, spectrum
 
 
@@ -169,6 +170,8 @@ class CoupledSystem:
     def L(self) -> np.ndarray:  # noqa: N802 - the paper's symbol
         """The Laplacian ``L = D D^T`` (the paper's symbol; the same array as :attr:`laplacian`)."""
         return self.laplacian
+
+    plot = plot_method("plot_coupled_system", "the communication graph")
 
     def neighbors(self, i: Hashable) -> tuple[int, ...]:
         """``N(i)``: the indices of agent ``i``'s neighbours, ascending.

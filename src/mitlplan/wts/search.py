@@ -29,6 +29,7 @@ from dataclasses import dataclass, field
 from fractions import Fraction
 from typing import Any, Protocol
 
+from .._lazy import plot_method
 from ..automata.alternating import FormulaAutomaton
 from ..errors import SearchBudgetExceeded, TimeValueError, WTSError, warn_user
 from ..exact import common_denominator, format_fraction, to_fraction
@@ -261,6 +262,8 @@ class Run:
         rows.append(f"  cost {format_fraction(self.cost)}")
         return "\n".join(rows)
 
+    plot = plot_method("plot_run", "the run against time (states, labels, the loop)")
+
 
 @dataclass(frozen=True)
 class SearchResult:
@@ -296,6 +299,22 @@ class SearchResult:
     status: str
     run: Run | None
     stats: dict
+
+    def plot(self, ax=None, **kwargs):
+        """Draw the run found (:meth:`Run.plot`); a ``ValueError`` when there is none.
+
+        Returns
+        -------
+        matplotlib.figure.Figure
+            The figure.
+
+        Examples
+        --------
+        >>> fig = result.plot()  # doctest: +SKIP
+        """
+        if self.run is None:
+            raise ValueError(f"nothing to plot: the search found no run ({self.status})")
+        return self.run.plot(ax, **kwargs)
 
     def __bool__(self) -> bool:
         return self.run is not None

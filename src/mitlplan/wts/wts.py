@@ -13,6 +13,7 @@ from dataclasses import dataclass, field
 from fractions import Fraction
 from typing import Any
 
+from .._lazy import plot_method
 from ..errors import TimeValueError, WTSError
 from ..exact import format_fraction, to_fraction
 from ..frozen import FrozenDict
@@ -446,6 +447,8 @@ class WTS:
         letters = [(self.label(s), t) for s, t in zip(states, times, strict=False)]
         period = times[-1] - times[loop_start]
         return TimedWord.lasso(prefix=letters[:loop_start], loop=letters[loop_start:], period=period)
+
+    plot = plot_method("plot_wts", "the system as a graph (states with labels, transitions with durations)")
 
     def to_dot(self, *, name: str = "wts") -> str:
         """Graphviz DOT text: initial states have an incoming arrow, labels are shown under the state name.
