@@ -68,10 +68,23 @@ def test_plan_json_keeps_integer_states(tmp_path):
     assert json.loads(out.read_text())["states"] == [0, 1]
 
 
-def test_tba_refuses_to_write_text_into_an_image_file(tmp_path, capsys):
-    assert main(["tba", "F[0.5,1.7] green", "-o", str(tmp_path / "tba.png")]) == 2
-    assert "render the DOT text with Graphviz" in capsys.readouterr().err
-    assert not (tmp_path / "tba.png").exists()
+def test_tba_draws_a_picture_through_graphviz_and_never_text_into_an_image_file(tmp_path, capsys, monkeypatch):
+    """Issue 6: automata rendered through Graphviz when `dot` exists, else the DOT text written and how to render
+    it said; a text format is never written into an image file."""
+    import shutil
+
+    assert main(["tba", "F[0.5,1.7] green", "-o", str(tmp_path / "tba.svg"), "--format", "tck"]) == 2
+    assert "use --format dot" in capsys.readouterr().err and not (tmp_path / "tba.svg").exists()
+    if shutil.which("dot"):
+        assert main(["tba", "F[0.5,1.7] green", "-o", str(tmp_path / "tba.svg")]) == 0
+        assert (tmp_path / "tba.svg").read_text(encoding="utf-8").lstrip().startswith(("<?xml", "<svg"))
+        assert f"wrote {tmp_path / 'tba.svg'}" in capsys.readouterr().out
+    monkeypatch.setattr(shutil, "which", lambda _name: None)  # no Graphviz
+    assert main(["tba", "F[0.5,1.7] green", "-o", str(tmp_path / "plain.png")]) == 0
+    out = capsys.readouterr().out
+    assert "'dot' program was not found" in out and f"dot -Tpng {tmp_path / 'plain.dot'}" in out
+    assert (tmp_path / "plain.dot").read_text(encoding="utf-8").startswith("digraph tba {")
+    assert not (tmp_path / "plain.png").exists()
 
 
 def test_quiet_and_verbose_also_after_the_command(capsys, caplog):

@@ -361,3 +361,11 @@ def test_a_decomposition_pickles_and_copies():
         assert [twin.find_cell(p) for p in points] == [dec.find_cell(p) for p in points]
         with pytest.raises(TypeError, match="read-only"):
             twin.pieces[0] = None
+
+
+def test_exact_sub_boxes_outside_2d_keep_exact_containment_first():
+    """Outside 2-D the pieces are exact sub-boxes in C order (background before the region along an axis): a point
+    just inside a region is the region's, a point just outside is not (no widening where nothing is rounded)."""
+    dec = decompose(Box((0, 2)), [Region(Box((0.5, 1.1)), {"a"})], cell_size=1)
+    for x, labels in ((0.5 + 1e-12, {"a"}), (0.5 + 5e-10, {"a"}), (1.1, {"a"}), (1.1 + 1e-12, set()), (0.5, set())):
+        assert set(dec.labels(dec.find_cell((x,)))) == labels, x

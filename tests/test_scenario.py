@@ -286,3 +286,12 @@ def test_a_bad_polygon_vertex_is_named(base):
     with pytest.raises(ScenarioError, match=r"^tiny\.yaml: regions\.1: vertex 2 of the polygon, \[6\], is not a "
                                             r"point \[x, y\]$"):  # fmt: skip
         _problem(base)
+
+
+def test_agents_with_names_that_do_not_read_as_a_path_part_are_named_by_position(base):
+    base["agents"][0]["name"], base["agents"][1]["name"] = "r.1", "r2"
+    base["edges"] = [["r.1", "r2"]]
+    base["agents"][0]["colour"] = base["agents"][1]["colour"] = "red"
+    with pytest.raises(ScenarioError) as info:
+        parse_scenario(base, source="tiny.yaml")
+    assert "  agents.0.colour: unknown key" in str(info.value) and "  agents.r2.colour: unknown key" in str(info.value)

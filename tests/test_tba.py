@@ -254,6 +254,12 @@ def test_tba_mappings_are_read_only():
         with pytest.raises(TypeError, match="read-only"):
             mapping[A.locations[0]] = None
     assert pickle.loads(pickle.dumps(A)) == A
+    import json
+
+    import yaml
+
+    described = dict(A.descriptions)
+    assert yaml.safe_load(yaml.safe_dump(A.descriptions)) == described == json.loads(json.dumps(A.descriptions))
 
 
 def _constraints():
@@ -282,3 +288,10 @@ def test_bad_clock_constraint_text(text, message):
 
     with pytest.raises(AutomatonError, match=message):
         parse_clock_constraint(text)
+
+
+def test_clock_names_true_and_false_are_refused():
+    """They would print as ``true < 1``, which reads as the constant (and UPPAAL's keywords)."""
+    for name in ("true", "false"):
+        with pytest.raises(AutomatonError, match=rf"clock name '{name}' is a keyword"):
+            ClockAtom(name, "<", 1)

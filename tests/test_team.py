@@ -210,6 +210,18 @@ def test_an_output_that_cannot_be_written_is_named_and_the_folder_keeps_one_run(
     assert json.loads((out / ".mitlplan-outputs.json").read_text())["files"] == ["plan.json"]
 
 
+def test_figures_written_before_a_failed_write_are_recorded(tmp_path, capsys):
+    out = tmp_path / "out"
+    (out / "report.html").mkdir(parents=True)  # the last file written cannot be
+    assert main(["solve", str(EXAMPLES / "two_agents.yaml"), "--out", str(out), "-q", "--figures"]) == 2
+    err = capsys.readouterr().err
+    assert f"cannot write {out / 'report.html'}" in err
+    assert "more (the folder's .mitlplan-outputs.json lists them)" in err
+    recorded = json.loads((out / ".mitlplan-outputs.json").read_text())["files"]
+    assert {"plan.json", "trajectories.csv", "plan.png", "timing.svg", "animation.gif"} <= set(recorded)
+    assert sorted(recorded) == sorted(p.name for p in out.iterdir() if p.is_file() and not p.name.startswith("."))
+
+
 def test_solve_never_removes_files_it_did_not_write(tmp_path):
     """Only the files listed in the folder's manifest (written by an earlier solve) are removed."""
     out = tmp_path / "project"
@@ -229,7 +241,11 @@ def test_solve_says_which_figures_it_did_not_write(tmp_path, capsys):
     bad = tmp_path / "infeasible.yaml"
     bad.write_text(yaml.safe_dump(data), encoding="utf-8")
     assert main(["solve", str(bad), "--out", str(tmp_path / "o"), "--figures"]) == 1
-    assert "figures: not written (they need a solved plan; the plan is infeasible)" in capsys.readouterr().out
+    assert ("figures: workspace, reach and report.html written; plan, timing, inputs and the animation need a solved "
+            "plan (the plan is infeasible)") in capsys.readouterr().out  # fmt: skip
+    written = sorted(p.name for p in (tmp_path / "o").iterdir())
+    assert written == [".mitlplan-outputs.json", "plan.json", "reach.png", "reach.svg", "report.html", "workspace.png",
+                       "workspace.svg"]  # fmt: skip
 
 
 def test_synthesize_checks_its_arguments():

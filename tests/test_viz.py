@@ -292,7 +292,8 @@ def test_write_figures_without_animation_and_report(tmp_path, tiny_plan):
 def test_report_of_an_unsolved_plan(tmp_path, tiny_plan):
     infeasible = TeamPlan("infeasible", "centralized", tiny_plan.problem, message="no consistent joint run")
     written = report.write_figures(infeasible, tmp_path)
-    assert sorted(p.name for p in written) == ["report.html", "workspace.png", "workspace.svg"]
+    assert sorted(p.name for p in written) == ["reach.png", "reach.svg", "report.html", "workspace.png",
+                                               "workspace.svg"]  # the reachable cells show why a goal is missed
     page = (tmp_path / "report.html").read_text()
     assert "no consistent joint run" in page and "needs a solved plan" in page
 

@@ -151,19 +151,26 @@ def _write_outputs(plan, out: str, *, figures: bool, title: str | None = None) -
         written.append(str(write_json_atomic(folder / "plan.json", plan.to_json())))
         if plan.simulation is not None:
             written.append(str(write_text_atomic(folder / "trajectories.csv", plan.trajectories_csv())))
-        if figures and plan.status == "solved":
+        if figures:
             from .viz.report import write_figures
 
-            written += [str(p) for p in write_figures(plan, folder, title=title)]
+            figures_written: list = []  # filled as they are written, so that a failure still knows them
+            try:
+                write_figures(plan, folder, title=title, written=figures_written)
+            finally:
+                written += [str(p) for p in figures_written]
+        _remove_stale_outputs(folder, {Path(p).name for p in written})
     except OSError as exc:  # the folder keeps only this run's files, and their record (best effort)
         try:
             _remove_stale_outputs(folder, {Path(p).name for p in written})
         except OSError:
             pass
         where = exc.filename or out
-        done = f"; written before it: {', '.join(Path(p).name for p in written)}" if written else ""
+        names = [Path(p).name for p in written]
+        if len(names) > 4:
+            names = names[:3] + [f"{len(names) - 3} more (the folder's {_MANIFEST} lists them)"]
+        done = f"; written before it: {', '.join(names)}" if names else ""
         raise MitlplanError(f"--out {out}: cannot write {where} ({exc.strerror or exc}){done}") from None
-    _remove_stale_outputs(folder, {Path(p).name for p in written})
     return written
 
 
@@ -239,7 +246,16 @@ def _note_missing_figures(plan, figures: bool) -> None:
     if not figures:
         return
     if plan.status != "solved":
-        print(f"figures: not written (they need a solved plan; the plan is {plan.status})")
+        from .viz.report import FIGURES
+
+        drawn = "workspace, reach" if plan.problem.horizon is not None else "workspace"
+        missing = ", ".join(kind for kind, _h, _c in FIGURES if kind not in drawn.split(", "))
+        if plan.problem.decomposition.dim != 2:
+            print(f"figures: the spatial ones need a 2-D workspace, the others a solved plan (the plan is "
+                  f"{plan.status}); report.html written")  # fmt: skip
+        else:
+            print(f"figures: {drawn} and report.html written; {missing} and the animation need a solved plan (the "
+                  f"plan is {plan.status})")  # fmt: skip
     elif plan.problem.decomposition.dim != 2:
         from .viz.report import FIGURES, SPATIAL
 
@@ -293,10 +309,17 @@ def _cmd_demo(args: argparse.Namespace) -> int:
 def _cmd_tba(args: argparse.Namespace) -> int:
     from .automata.export import render_tba
 
-    if args.output and Path(args.output).suffix.lower() in (".png", ".svg", ".pdf", ".jpg", ".jpeg"):
-        raise MitlplanError(f"{args.output}: the automaton is written as text ({args.format}); for a picture, "
-                            "render the DOT text with Graphviz: mitlplan tba FORMULA | dot -Tpng -o tba.png")
+    picture = args.output and Path(args.output).suffix.lower() in (".png", ".svg", ".pdf", ".jpg", ".jpeg")
+    if picture and args.format != "dot":
+        raise MitlplanError(f"{args.output}: a picture is drawn from the DOT text; use --format dot (the default), "
+                            f"or a text file name for --format {args.format}")  # fmt: skip
     text = render_tba(args.formula, args.format, max_locations=args.max_locations)
+    if picture:  # through Graphviz when `dot` is installed; else the .dot file beside it, and how to render it
+        from .viz.graphviz import render_dot
+
+        result = render_dot(text, args.output)
+        print(result.message)
+        return 0
     if args.output:
         from .io.results import write_text_atomic
 

@@ -1,8 +1,8 @@
 """A read-only dict for the mappings that immutable values expose (a WTS's labels, a TBA's label constraints).
 
 :class:`FrozenDict` is a ``dict`` whose mutating methods raise ``TypeError``: lookups stay as fast as a dict's,
-it compares equal to a dict with the same items and prints as one, it hashes when its values do, and it copies and
-pickles.
+it compares equal to a dict with the same items and prints as one, it hashes when its values do, and it copies,
+pickles and dumps to YAML and JSON as a dict.
 
 Examples
 --------
@@ -34,6 +34,10 @@ class FrozenDict(dict):
     __setitem__ = __delitem__ = __ior__ = _refuse
     clear = pop = popitem = setdefault = update = _refuse
 
+    @classmethod
+    def fromkeys(cls, keys, value=None) -> FrozenDict:  # type: ignore[override]
+        return cls(dict.fromkeys(keys, value))
+
     def __hash__(self) -> int:  # type: ignore[override]
         return hash(frozenset(self.items()))
 
@@ -47,3 +51,14 @@ class FrozenDict(dict):
         import copy
 
         return type(self)({copy.deepcopy(k, memo): copy.deepcopy(v, memo) for k, v in self.items()})
+
+
+def _register_yaml() -> None:
+    """``yaml.safe_dump`` writes a FrozenDict as the mapping it is (PyYAML's safe dumper takes exact types only)."""
+    import yaml
+
+    for dumper in (yaml.SafeDumper, yaml.Dumper):
+        dumper.add_representer(FrozenDict, lambda d, data: d.represent_dict(dict(data)))
+
+
+_register_yaml()

@@ -14,9 +14,10 @@ Cell ids run over the grid boxes in C order (last axis fastest) and, within a bo
 
 Boundary rule (every point of the workspace is in exactly one cell): a point belongs to the grid box given by the
 half-open rule above, and within that box to the first piece whose closure contains it (in 2-D regions before the
-background; in other dimensions the first sub-box in C order, the lower one along each axis), each closure widened
-by ``1e-9`` times the largest cell side, so that a point of a region's edge is the region's even where the
-clipped piece, computed in floating point, misses it by a rounding error. A point of a
+background; in other dimensions the first sub-box in C order, the lower one along each axis). In 2-D each closure
+is widened by ``1e-9`` times the largest cell side, so that a point of a region's edge is the region's even where
+the clipped piece, computed in floating point, misses it by a rounding error (the sub-boxes of other dimensions are
+exact, and are widened only for a point that none contains). A point of a
 polygonal workspace's boundary that runs along a grid line can have no piece in that box (the box lies outside
 there): it belongs to the first, in C order, of the other grid boxes whose closure contains it that has one.
 Pieces are convex when the regions are convex; the guarantees of the abstraction only need the cell's reference
@@ -590,17 +591,20 @@ class Decomposition(BallQueries):
     def _in_box(self, b: int, p: np.ndarray) -> int | None:
         """The first cell of grid box ``b`` whose closure, widened by ``1e-9 h``, contains ``p``, or None.
 
-        The widening makes a point on a region's edge the region's even where the clipped piece misses it by a
-        rounding error and the background piece, later in the box, contains it exactly."""
+        The widening (2-D) makes a point on a region's edge the region's even where the clipped piece misses it by
+        a rounding error and the background piece, later in the box, contains it exactly. In other dimensions the
+        pieces are exact sub-boxes: the first one containing ``p`` exactly, then within ``1e-9 h``."""
         start, count = int(self.box_start[b]), int(self.box_count[b])
         if count == 0:
             return None
         if count == 1 and start not in self.pieces:
             return start
         tol = 1e-9 * max(self.h)  # the pieces' rounding (and dropped slivers)
-        for c in range(start, start + count):
-            if self._piece_contains(c, p, tol):
-                return c
+        exact_first = self.dim != 2  # other dimensions: the pieces are exact sub-boxes, no rounding to absorb
+        for widen in ((0.0, tol) if exact_first else (tol,)):
+            for c in range(start, start + count):
+                if self._piece_contains(c, p, widen):
+                    return c
         return None
 
     def _boxes_touching(self, p: np.ndarray) -> list[int]:

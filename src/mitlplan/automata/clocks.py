@@ -326,6 +326,8 @@ class ClockAtom(ClockConstraint):
     def __post_init__(self) -> None:
         if not isinstance(self.clock, str) or not IDENTIFIER.match(self.clock):
             raise AutomatonError(f"clock name {self.clock!r} is not an identifier [A-Za-z_][A-Za-z0-9_]*")
+        if self.clock in ("true", "false"):  # the constants' names: `true < 1` would not read back (nor export)
+            raise AutomatonError(f"clock name {self.clock!r} is a keyword of the constraint syntax; choose another")
         op = _OP_ALIASES.get(self.op, self.op)
         if op not in OPERATORS:
             raise AutomatonError(f"clock comparison {self.op!r} is not one of < <= = >= >")

@@ -308,7 +308,8 @@ def _format_errors(exc: ValidationError, source: str, data: dict | None = None) 
         if isinstance(agent, dict) and isinstance(agent.get("name"), str) and agent["name"].strip():
             names[k] = agent["name"]
     unique = {k: n for k, n in names.items()
-              if list(names.values()).count(n) == 1 and n.isprintable() and not n.isdigit()}  # fmt: skip
+              if list(names.values()).count(n) == 1 and n.isprintable() and not n.isdigit()
+              and "." not in n and n == n.strip()}  # a name that reads as one part of a dotted path  # fmt: skip
     lines = []
     for err in exc.errors():
         loc = tuple(p for p in err["loc"] if not (isinstance(p, str) and p.startswith(_FORM)))

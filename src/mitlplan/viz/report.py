@@ -54,7 +54,7 @@ class _Figure:
 
 
 def write_figures(plan, folder: str | Path, *, title: str | None = None, dpi: int = 110, animation: bool = True,
-                  frames: int = 40, report: bool = True) -> list[Path]:
+                  frames: int = 40, report: bool = True, written: list | None = None) -> list[Path]:
     """Write the plan's figures (PNG and SVG), ``animation.gif`` and ``report.html`` into ``folder``.
 
     Returns the paths written. Figures that do not apply are skipped and noted in the report: the spatial ones
@@ -77,6 +77,8 @@ def write_figures(plan, folder: str | Path, *, title: str | None = None, dpi: in
         Animation frames (default 40).
     report : bool, optional
         Also write ``report.html`` (default True).
+    written : list, optional
+        Receives each path as soon as it is written (the files written before a failed write, for the caller).
 
     Returns
     -------
@@ -90,12 +92,14 @@ def write_figures(plan, folder: str | Path, *, title: str | None = None, dpi: in
     ['animation.gif', 'inputs.png']
     """
     folder = Path(folder)
-    written: list[Path] = []
+    written = [] if written is None else written
     figs: list[_Figure] = []
     solved = plan.run is not None and plan.simulation is not None
     two_d = plan.problem.decomposition.dim == 2
     seconds: dict[str, float] = {}
-    todo = [f for f in FIGURES if (two_d or f[0] not in SPATIAL) and (solved or f[0] == "workspace")]
+    # without a run: the workspace, and the reachable cells over a finite horizon (they show why a goal is missed)
+    unsolved = ("workspace", "reach") if plan.problem.horizon is not None else ("workspace",)
+    todo = [f for f in FIGURES if (two_d or f[0] not in SPATIAL) and (solved or f[0] in unsolved)]
     skipped = [f for f in FIGURES if f not in todo]
     bar = progress(total=len(todo) + int(animation and solved and two_d) + int(report), desc="figures", unit="file")
     with bar:
