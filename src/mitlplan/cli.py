@@ -398,6 +398,17 @@ def build_parser() -> argparse.ArgumentParser:
     return parser
 
 
+def _logs_beside_bars(bars: bool):
+    """With progress bars on a terminal, log lines go through tqdm, above the bars instead of into them."""
+    if not bars:
+        import contextlib
+
+        return contextlib.nullcontext()
+    from tqdm.contrib.logging import logging_redirect_tqdm
+
+    return logging_redirect_tqdm()
+
+
 def main(argv: Sequence[str] | None = None) -> int:
     parser = build_parser()
     args = parser.parse_args(argv)
@@ -413,7 +424,9 @@ def main(argv: Sequence[str] | None = None) -> int:
     def show_warning(message, category, filename, lineno, file=None, line=None) -> None:
         print(f"mitlplan {args.command}: warning: {message}", file=sys.stderr)
 
-    with warnings.catch_warnings():  # the library's warnings as one line each, without source locations
+    from .viz.progress import enabled
+
+    with warnings.catch_warnings(), _logs_beside_bars(enabled()):  # warnings as one line each, no source lines
         warnings.showwarning = show_warning
         try:
             return func(args)

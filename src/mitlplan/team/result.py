@@ -298,7 +298,7 @@ class TeamPlan:
         1      G[0,0.3] goal       True        0          0.270
         """
         p = self.problem
-        lines = [f"status: {self.status} ({self.method})"]
+        lines = [f"status: {self.status}" + (f" ({self.method})" if self.method and self.method != "none" else "")]
         if self.message:
             lines.append(self.message)
         if self.agents:
