@@ -260,8 +260,9 @@ def _note_missing_figures(plan, figures: bool) -> None:
         from .viz.report import FIGURES, SPATIAL
 
         spatial = ", ".join(kind for kind, _h, _c in FIGURES if kind in SPATIAL)
-        print(f"figures: {spatial} and the animation need a 2-D workspace (this one has "
-              f"{plan.problem.decomposition.dim} axes); the others and report.html written")  # fmt: skip
+        dim = plan.problem.decomposition.dim
+        print(f"figures: {spatial} and the animation need a 2-D workspace (this one has {dim} "
+              f"{'axis' if dim == 1 else 'axes'}); the others and report.html written")  # fmt: skip
 
 
 def _cmd_solve(args: argparse.Namespace) -> int:

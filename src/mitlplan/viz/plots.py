@@ -495,10 +495,11 @@ def plot_plan(plan, ax=None, *, agents=None, title: str | None = None, step_labe
                     markeredgecolor=colour, markeredgewidth=1.8, zorder=7)  # fmt: skip
         else:
             ax.plot(*samples[-1], marker="*", markersize=14, color=colour, markeredgecolor="white", zorder=7)
-        if step_labels:
-            for k, pt in enumerate(samples[:numbered]):
-                ax.annotate(str(k), pt, xytext=(3, 3), textcoords="offset points", fontsize=6.5, color=colour,
-                            path_effects=_text_outline(2), zorder=8)  # fmt: skip
+        if step_labels:  # one label per stretch of steps that stay close together ("7-11"), not a pile of them
+            for first, last in _step_stretches(samples[:numbered], 0.3 * min(dec.h)):
+                text = str(first) if first == last else f"{first}-{last}"
+                ax.annotate(text, samples[first], xytext=(3, 3), textcoords="offset points", fontsize=6.5,
+                            color=colour, path_effects=_text_outline(2), zorder=8)  # fmt: skip
     if lasso:
         head = (f"plan: {len(plan.run.cells) - plan.run.loop_start} steps of dt = {format_fraction(p.dt)} s "
                 f"repeated forever from step {plan.run.loop_start} (shown twice)")  # fmt: skip
@@ -509,6 +510,21 @@ def plot_plan(plan, ax=None, *, agents=None, title: str | None = None, step_labe
     ax.set_title(title or f"{head}\n({marks})", fontsize=10)
     _legend(fig, ax, own)
     return fig
+
+
+def _step_stretches(points: np.ndarray, near: float) -> list[tuple[int, int]]:
+    """``(first, last)`` step of each maximal stretch of consecutive samples within ``near`` of its first sample.
+
+    >>> _step_stretches(np.array([[0, 0], [1, 0], [1.1, 0], [1.2, 0], [3, 0]]), 0.5)
+    [(0, 0), (1, 3), (4, 4)]
+    """
+    out: list[tuple[int, int]] = []
+    for k in range(len(points)):
+        if out and float(np.linalg.norm(points[k] - points[out[-1][0]])) < near:
+            out[-1] = (out[-1][0], k)
+        else:
+            out.append((k, k))
+    return out
 
 
 def reachable_per_step(plan, *, horizon: int | None = None) -> list[list[frozenset]]:
