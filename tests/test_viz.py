@@ -296,6 +296,7 @@ def test_report_of_an_unsolved_plan(tmp_path, tiny_plan):
                                                "workspace.svg"]  # the reachable cells show why a goal is missed
     page = (tmp_path / "report.html").read_text()
     assert "no consistent joint run" in page and "needs a solved plan" in page
+    assert "<h2>Animation</h2><p><i>not drawn: needs a solved plan (infeasible)</i></p>" in page
 
 
 # ------------------------------------------------------------------------------------------------ animation

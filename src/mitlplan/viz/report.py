@@ -394,6 +394,10 @@ def report_html(plan, figures: list[_Figure] = (), gif: bytes | None = None, *, 
                      f'<img alt="animation of the agents" src="{_data_uri("image/gif", gif)}">'
                      "<figcaption>The agents moving along the plan, with the time and each formula's status "
                      '(<a href="animation.gif">GIF</a>).</figcaption></figure>')  # fmt: skip
+    elif plan.run is None or plan.simulation is None or plan.problem.decomposition.dim != 2:
+        why = ("needs a 2-D workspace" if plan.problem.decomposition.dim != 2
+               else f"needs a solved plan ({plan.status})")  # fmt: skip
+        parts.append(f"<h2>Animation</h2><p><i>not drawn: {_e(why)}</i></p>")
     parts += [_stats_section(plan),
               f'<p class="sub"><small>written by mitlplan {_e(__version__)}</small></p>',
               "</main></body></html>", ""]  # fmt: skip
