@@ -265,6 +265,12 @@ def plot_timing(plan, ax=None, *, agents=None, title: str | None = None, figsize
             ticklabels.append(str(o.node))  # the whole operator: both operands of U and R, with parentheses
         if rep.met_time is not None:
             a.axvline(float(rep.met_time), color="#2e7d32", linewidth=1.4, linestyle="--", zorder=1)
+        loop = plan.run.loop_start if plan.run is not None else None
+        if loop is not None:  # a lasso: the loop's first pass shaded, repeated forever after
+            period = (len(plan.run.cells) - loop) * dt
+            a.axvspan(loop * dt - dt / 2, loop * dt - dt / 2 + period, color="#9e9e9e", alpha=0.12, zorder=0)
+            a.text(loop * dt - dt / 2, lane + 0.45, f" loop from step {loop}, period {period:g} s, repeated",
+                   ha="left", va="center", fontsize=7.5, color="#555555", zorder=6)  # fmt: skip
         status = f"met at {format_fraction(rep.met_time)} s" if rep.met_time is not None else (
             "satisfied" if rep.satisfied else "NOT satisfied")  # fmt: skip
         a.set_yticks(ticks, ticklabels, fontsize=8)
