@@ -369,3 +369,10 @@ def test_exact_sub_boxes_outside_2d_keep_exact_containment_first():
     dec = decompose(Box((0, 2)), [Region(Box((0.5, 1.1)), {"a"})], cell_size=1)
     for x, labels in ((0.5 + 1e-12, {"a"}), (0.5 + 5e-10, {"a"}), (1.1, {"a"}), (1.1 + 1e-12, set()), (0.5, set())):
         assert set(dec.labels(dec.find_cell((x,)))) == labels, x
+
+
+def test_three_pairs_read_as_a_polygon_say_how_to_write_a_box():
+    with pytest.raises(GeometryError, match=r"not a valid polygon: .*a box in 3-D is written Box\(\(0\.0, 2\.0\), "):
+        decompose([(0, 2), (0, 1), (0, 1)], cell_size=1)
+    with pytest.raises(GeometryError, match=r"not a valid polygon: Self-intersection\[1 1\]$"):  # a bowtie: no hint
+        decompose([(0, 0), (2, 2), (2, 0), (0, 2)], cell_size=1)

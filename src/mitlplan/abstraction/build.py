@@ -104,6 +104,11 @@ def _as_geometry(shape: object, what: str) -> tuple[Polygon | None, tuple[tuple[
         if len(pts) < 3 or any(len(p) != 2 for p in pts):
             raise GeometryError(f"{what}: a polygon needs >= 3 vertices (x, y), got {shape!r}")
         poly = Polygon(pts)
+        if not poly.is_valid or poly.area <= 0:  # perhaps a box of another dimension written as pairs
+            hint = (f" (three or more pairs are read as a polygon's vertices; a box in {len(pts)}-D is written "
+                    f"Box({', '.join(map(str, pts))}))" if all(lo < hi for lo, hi in pts) else "")  # fmt: skip
+            why = explain_validity(poly) if not poly.is_valid else "zero area"
+            raise GeometryError(f"{what} is not a valid polygon: {why}{hint}")
     if not poly.is_valid:
         raise GeometryError(f"{what} is not a valid polygon: {explain_validity(poly)}")
     if poly.area <= 0:
@@ -218,7 +223,8 @@ def decompose(workspace: object, regions: Iterable[Region] = (), *, dmax: object
     Parameters
     ----------
     workspace : object
-        A box (``[(xmin, xmax), (ymin, ymax)]`` or :class:`Box`, any dimension) or a 2-D polygon.
+        A box (``[(xmin, xmax), (ymin, ymax)]`` in 2-D, :class:`Box` in any dimension) or a 2-D polygon (a list of
+        three or more vertices ``(x, y)``).
     regions : iterable of Region, optional
         The labelled regions, of the workspace's dimension.
     dmax : float, optional
