@@ -24,7 +24,14 @@ _READ_ONLY = "this mapping is read-only (a part of an immutable value): build a 
 
 
 class FrozenDict(dict):
-    """A ``dict`` that cannot be changed after it is made (see the module's docstring)."""
+    """A ``dict`` that cannot be changed after it is made (see the module's docstring).
+
+    Examples
+    --------
+    >>> d = FrozenDict({"a": 1})
+    >>> d["a"], d == {"a": 1}, hash(d) == hash(FrozenDict(a=1))
+    (1, True, True)
+    """
 
     __slots__ = ()
 

@@ -168,7 +168,13 @@ class CoupledSystem:
 
     @property
     def L(self) -> np.ndarray:  # noqa: N802 - the paper's symbol
-        """The Laplacian ``L = D D^T`` (the paper's symbol; the same array as :attr:`laplacian`)."""
+        """The Laplacian ``L = D D^T`` (the paper's symbol; the same array as :attr:`laplacian`).
+
+        Examples
+        --------
+        >>> CoupledSystem(3, [(0, 1), (1, 2)], v_max=10).L.tolist()
+        [[1.0, -1.0, 0.0], [-1.0, 2.0, -1.0], [0.0, -1.0, 1.0]]
+        """
         return self.laplacian
 
     plot = plot_method("plot_coupled_system", "the communication graph")

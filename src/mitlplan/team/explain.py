@@ -160,6 +160,22 @@ def explain_infeasible(problem: Problem, *, timeout: float | None = None, proof:
     -------
     str
         A first line ``infeasible: ...``, then one line per finding.
+
+    Examples
+    --------
+    >>> from mitlplan.abstraction import Region, decompose
+    >>> from mitlplan.dynamics import CoupledSystem
+    >>> from mitlplan.team.plan import Problem
+    >>> dec = decompose([(0, 4), (0, 1)], [Region([(3, 4), (0, 1)], "goal")], cell_size=1)
+    >>> problem = Problem.build(CoupledSystem(2, [(0, 1)], v_max=10), dec, starts=[(0.5, 0.5), (3.5, 0.5)],
+    ...                         services=[{"goal"}, {"goal"}], formulas=["F[0,0.1] goal", "G[0,0.3] goal"],
+    ...                         lam=0.5, dt="0.1", horizon=3)
+    >>> print(explain_infeasible(problem))
+    infeasible: no consistent joint run satisfies every formula.
+    agent 0: cannot meet F[0,0.1] goal even alone, wherever its neighbours are
+    agent 0: cells offering 'goal' are reachable first at 0.3 at the earliest (formula F[0,0.1] goal)
+    agent 1: can meet G[0,0.3] goal alone (its neighbours anywhere in their reachable cells)
+    agent 1: cells offering 'goal' are reachable first at 0 at the earliest (formula G[0,0.3] goal)
     """
     from ..automata.alternating import FormulaAutomaton
     from ..wts.search import Budget, tick_scale

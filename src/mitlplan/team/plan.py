@@ -710,6 +710,19 @@ def verify_run(problem: Problem, run: JointRun, *, method: str = "given", stats:
     -------
     TeamPlan
         ``status == "solved"``; ``verified`` is True when no check failed.
+
+    Examples
+    --------
+    >>> from mitlplan.abstraction import Region, decompose
+    >>> from mitlplan.dynamics import CoupledSystem
+    >>> from mitlplan.team.synthesis import JointRun
+    >>> dec = decompose([(0, 4), (0, 1)], [Region([(3, 4), (0, 1)], "goal")], cell_size=1)
+    >>> problem = Problem.build(CoupledSystem(2, [(0, 1)], v_max=10), dec, starts=[(0.5, 0.5), (3.5, 0.5)],
+    ...                         services=[{"goal"}, {"goal"}], formulas=["F[0,0.3] goal", "G[0,0.3] goal"],
+    ...                         lam=0.5, dt="0.1", horizon=3)
+    >>> plan = verify_run(problem, JointRun(((0, 3), (1, 3), (2, 3), (3, 3))))
+    >>> plan.status, plan.verified, [a.satisfied for a in plan.agents]
+    ('solved', True, [True, True])
     """
     model = problem.team_model() if model is None else model
     stats = {"stage_seconds": {}} if stats is None else stats

@@ -64,7 +64,15 @@ def bounded_goals(phi: ast.Formula) -> list[tuple[ast.Formula, ast.Formula, ast.
 def earliest_visit(wts: WTS, starts, goal: ast.Formula, deadline: Fraction, *, budget=None) -> Fraction | None:
     """The earliest time at which a run from one of ``starts`` can be in a state satisfying ``goal``, if it is at
     most ``deadline``; None otherwise (one multi-source Dijkstra on the WTS in integer ticks, cut at
-    ``deadline``; ``budget.check_time()`` is called every 256 states)."""
+    ``deadline``; ``budget.check_time()`` is called every 256 states).
+
+    Examples
+    --------
+    >>> from mitlplan import WTS, parse_mitl
+    >>> T = WTS(["a", "b", "c"], ["a"], [("a", "b", 1), ("b", "c", "0.5"), ("c", "a", 2)], {"c": {"goal"}})
+    >>> earliest_visit(T, ["a"], parse_mitl("goal"), Fraction(2)), earliest_visit(T, ["a"], parse_mitl("goal"), 1)
+    (Fraction(3, 2), None)
+    """
     durations = wts.durations()
     if len(durations) == 1:  # one duration (a grid): breadth first, level by level
         return _earliest_visit_uniform(wts, starts, goal, deadline, next(iter(durations)), budget)

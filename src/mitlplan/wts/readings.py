@@ -71,7 +71,20 @@ def _strong(phi: ast.Formula) -> ast.Formula:
 
 def warn_short_horizon(wts: WTS, phi: ast.Formula, horizon: int) -> bool:
     """Warn (and return True) when ``horizon`` transitions of ``wts`` (at their longest) may not cover the
-    formula's time horizon."""
+    formula's time horizon.
+
+    Examples
+    --------
+    >>> import warnings
+    >>> from mitlplan import WTS, parse_mitl
+    >>> T = WTS(["a", "b"], ["a"], [("a", "b", 1), ("b", "a", 2)])
+    >>> with warnings.catch_warnings(record=True) as caught:
+    ...     warnings.simplefilter("always")
+    ...     print(warn_short_horizon(T, parse_mitl("F[0,5] b"), 2), warn_short_horizon(T, parse_mitl("F[0,3] b"), 2))
+    True False
+    >>> str(caught[0].message).split(";")[0]
+    "horizon of 2 transitions (at most 4 time units) may not cover the formula's time horizon (5)"
+    """
     h = ast.horizon(phi)
     reach = max(wts.durations(), default=Fraction(0)) * horizon
     if h is not None and reach >= h:
