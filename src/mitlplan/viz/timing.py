@@ -229,6 +229,7 @@ def plot_timing(plan, ax=None, *, agents=None, title: str | None = None, figsize
         # lane 0: the labels of the cell at every sample (all services of the cell; bold: the agent's own)
         lane = len(obls[i])
         rotate = max((len(",".join(sorted(dec.labels(c)))) for c in rep.cells), default=0) > 3
+        stretch: list[int] = []  # consecutive samples with the same labels: their text written once, centred
         for k, cell in enumerate(rep.cells):
             full = dec.labels(cell)
             mine = rep.word.labels_at(k)
@@ -236,11 +237,17 @@ def plot_timing(plan, ax=None, *, agents=None, title: str | None = None, figsize
             a.add_patch(Rectangle((k * dt - dt / 2, lane - 0.36), dt, 0.72, facecolor=face, alpha=0.8 if mine else
                                   0.35, edgecolor="#222222" if mine else "#999999",
                                   linewidth=1.6 if mine else 0.5, zorder=2))  # fmt: skip
+            stretch.append(k)
+            following = k + 1 < len(rep.cells) and (
+                dec.labels(rep.cells[k + 1]), rep.word.labels_at(k + 1)) == (full, mine)  # fmt: skip
+            if following and len(rep.cells) > 24:  # many samples: one text per stretch, else one per sample
+                continue
             text = ",".join(sorted(mine)) if mine else ",".join(sorted(full))
             if text:
-                a.text(k * dt, lane, text, ha="center", va="center", fontsize=7, rotation=90 if rotate else 0,
-                       fontweight="bold" if mine else "normal", color="#111111", path_effects=_text_outline(2),
-                       zorder=3)  # fmt: skip
+                a.text((stretch[0] + stretch[-1]) / 2 * dt, lane, text, ha="center", va="center", fontsize=7,
+                       rotation=90 if rotate and len(stretch) == 1 else 0, fontweight="bold" if mine else "normal",
+                       color="#111111", path_effects=_text_outline(2), zorder=3)  # fmt: skip
+            stretch = []
         ticks = [lane]
         ticklabels = ["labels at k dt"]
         # lanes 1..: the windows of the top-level temporal operators
