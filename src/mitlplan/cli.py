@@ -110,6 +110,17 @@ def _cmd_plan(args: argparse.Namespace) -> int:
 
 
 def run_to_json(result) -> dict:
+    """The JSON that ``mitlplan plan --json`` writes for a search result: status, statistics, and the run's
+    formula, states, exact times (text), labels, loop start, period and cost.
+
+    Examples
+    --------
+    >>> from mitlplan import WTS, parse_mitl, search_accepting_run
+    >>> T = WTS(["a", "b"], ["a"], [("a", "b", "0.5"), ("b", "a", 1)], {"b": {"g"}})
+    >>> out = run_to_json(search_accepting_run(T, parse_mitl("G F g")))
+    >>> out["states"], out["times"], out["loop_start"], out["period"], out["cost"]
+    (['a', 'b'], ['0', '0.5'], 0, '1.5', '1.5')
+    """
     from .exact import format_fraction
 
     run = result.run
@@ -332,6 +343,14 @@ def _cmd_tba(args: argparse.Namespace) -> int:
 
 
 def build_parser() -> argparse.ArgumentParser:
+    """The command line's parser: global ``-v``/``-q`` (also accepted after the subcommand) and the subcommands.
+
+    Examples
+    --------
+    >>> args = build_parser().parse_args(["solve", "scenario.yaml", "--strategy", "centralized", "-q"])
+    >>> args.command, args.scenario, args.strategy, args.quiet_after
+    ('solve', 'scenario.yaml', 'centralized', True)
+    """
     parser = argparse.ArgumentParser(prog="mitlplan", description=__doc__)
     parser.add_argument("-v", "--verbose", action="count", default=0, help="log the stages (-vv for debug)")
     parser.add_argument("-q", "--quiet", action="store_true", help="no progress bars")
@@ -411,6 +430,19 @@ def _logs_beside_bars(bars: bool):
 
 
 def main(argv: Sequence[str] | None = None) -> int:
+    """The ``mitlplan`` command: run the subcommand of ``argv`` (default ``sys.argv[1:]``) and return its exit status
+    (0 found/verified, 1 infeasible/violated/out of budget, 2 bad input); errors go to standard error, one line.
+
+    Examples
+    --------
+    >>> main(["parse", "F[0,1] a & G b"])
+    formula:  F[0,1] a & G b
+    nnf:      F[0,1] a & G b
+    atoms:    a, b
+    horizon:  unbounded
+    MITL:     yes
+    0
+    """
     parser = build_parser()
     args = parser.parse_args(argv)
     args.verbose += args.verbose_after

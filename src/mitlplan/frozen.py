@@ -36,6 +36,15 @@ class FrozenDict(dict):
     __slots__ = ()
 
     def _refuse(self, *_args, **_kwargs) -> NoReturn:
+        """Refused: the mapping is read-only (``TypeError``).
+
+        Examples
+        --------
+        >>> FrozenDict(a=1).pop("a")
+        Traceback (most recent call last):
+        ...
+        TypeError: this mapping is read-only (a part of an immutable value): build a new value instead
+        """
         raise TypeError(_READ_ONLY)
 
     __setitem__ = __delitem__ = __ior__ = _refuse

@@ -89,7 +89,17 @@ def _first_rows(rows: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
 
 
 class Declined(Exception):
-    """The batched search cannot key this product exactly (more cells or configurations than its key widths)."""
+    """The batched search cannot key this product exactly (more cells or configurations than its key widths); the
+    caller then searches node by node.
+
+    Examples
+    --------
+    >>> try:
+    ...     raise Declined("more than 2**20 configurations")
+    ... except Declined as why:
+    ...     print(f"node by node: {why}")
+    node by node: more than 2**20 configurations
+    """
 
 
 _CONFIG_BITS = 20  # at most 2**20 automaton configurations per agent
