@@ -198,7 +198,17 @@ def drift_loop(model: TeamModel, start: tuple, *, budget: Budget | None = None,
 
 
 def lasso_word(model: TeamModel, i: int, run: JointRun) -> TimedWord:
-    """Agent ``i``'s timed word along the lasso ``run`` (labels of its cells at ``k dt``)."""
+    """Agent ``i``'s timed word along the lasso ``run`` (labels of its cells at ``k dt``).
+
+    Examples
+    --------
+    >>> from fractions import Fraction
+    >>> line = lambda i, c, specs: frozenset(x for x in (c - 1, c, c + 1) if 0 <= x <= 3)
+    >>> goal = lambda i, c: frozenset({"goal"}) if c == 3 else frozenset()
+    >>> model = TeamModel(("a", "b"), ((1,), (0,)), (0, 3), Fraction(1), line, goal)
+    >>> print(lasso_word(model, 1, JointRun(((0, 3), (1, 2)), 0)))
+    [({goal},0) ({},1)]^omega period 2
+    """
     return TimedWord.sampled([model.label(i, c) for c in run.agent(i)], model.dt, run.loop_start)
 
 

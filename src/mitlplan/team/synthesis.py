@@ -336,7 +336,15 @@ def reachable_cells(model: TeamModel, horizon: int, *, budget: Budget | None = N
 
 def post_of_cells(model: TeamModel, i: int, cells: frozenset, specs: tuple, *, budget: Budget | None = None
                   ) -> frozenset:  # fmt: skip
-    """The union of ``Post_i(cell, specs)`` over ``cells`` (``model.post_union`` when the model has it)."""
+    """The union of ``Post_i(cell, specs)`` over ``cells`` (``model.post_union`` when the model has it).
+
+    Examples
+    --------
+    >>> line = lambda i, c, specs: frozenset(x for x in (c - 1, c, c + 1) if 0 <= x <= 3)
+    >>> model = TeamModel(("a", "b"), ((1,), (0,)), (0, 3), Fraction(1), line, lambda i, c: frozenset())
+    >>> sorted(post_of_cells(model, 0, frozenset({0, 2}), (3,)))
+    [0, 1, 2, 3]
+    """
     if budget is not None:
         budget.check_time()
     if model.post_union is not None:

@@ -167,7 +167,14 @@ def _move_table(system, scale: int):
 
 
 def lasso_word(states: list, edges: list, loop_start: int, label, scale: int) -> TimedWord:
-    """The timed word of the lasso ``states`` with ``edges[i] = (ticks, action)`` leaving ``states[i]``."""
+    """The timed word of the lasso ``states`` with ``edges[i] = (ticks, action)`` leaving ``states[i]``.
+
+    Examples
+    --------
+    >>> label = lambda s: frozenset({"g"}) if s == "s1" else frozenset()
+    >>> print(lasso_word(["s0", "s1"], [(2, None), (4, None)], 0, label, 2))
+    [({},0) ({g},1)]^omega period 3
+    """
     times = [0]
     for ticks, _action in edges:
         times.append(times[-1] + ticks)
