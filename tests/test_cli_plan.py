@@ -79,6 +79,13 @@ def test_tba_draws_a_picture_through_graphviz_and_never_text_into_an_image_file(
         assert main(["tba", "F[0.5,1.7] green", "-o", str(tmp_path / "tba.svg")]) == 0
         assert (tmp_path / "tba.svg").read_text(encoding="utf-8").lstrip().startswith(("<?xml", "<svg"))
         assert f"wrote {tmp_path / 'tba.svg'}" in capsys.readouterr().out
+    failing = tmp_path / "dot"  # a Graphviz that fails (e.g. built without the format): one line, status 2
+    failing.write_text("#!/bin/sh\necho 'Format: \"svg\" not recognized' >&2\nexit 3\n", encoding="utf-8")
+    failing.chmod(0o755)
+    monkeypatch.setattr(shutil, "which", lambda _name: str(failing))
+    assert main(["tba", "F[0.5,1.7] green", "-o", str(tmp_path / "broken.svg")]) == 2
+    err = capsys.readouterr().err
+    assert err.startswith("mitlplan tba: error: ") and "not recognized" in err and "Traceback" not in err
     monkeypatch.setattr(shutil, "which", lambda _name: None)  # no Graphviz
     assert main(["tba", "F[0.5,1.7] green", "-o", str(tmp_path / "plain.png")]) == 0
     out = capsys.readouterr().out

@@ -372,7 +372,8 @@ def test_exact_sub_boxes_outside_2d_keep_exact_containment_first():
 
 
 def test_three_pairs_read_as_a_polygon_say_how_to_write_a_box():
-    with pytest.raises(GeometryError, match=r"not a valid polygon: .*a box in 3-D is written Box\(\(0\.0, 2\.0\), "):
+    hint = r"a box in 3-D is written Box\(\(0, 2\), \(0, 1\), \(0, 1\)\)\)$"  # the values as written
+    with pytest.raises(GeometryError, match=r"not a valid polygon: .*" + hint):
         decompose([(0, 2), (0, 1), (0, 1)], cell_size=1)
     with pytest.raises(GeometryError, match=r"not a valid polygon: Self-intersection\[1 1\]$"):  # a bowtie: no hint
         decompose([(0, 0), (2, 2), (2, 0), (0, 2)], cell_size=1)

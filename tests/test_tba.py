@@ -295,3 +295,5 @@ def test_clock_names_true_and_false_are_refused():
     for name in ("true", "false"):
         with pytest.raises(AutomatonError, match=rf"clock name '{name}' is a keyword"):
             ClockAtom(name, "<", 1)
+        with pytest.raises(AutomatonError, match=rf"clock name '{name}' is a keyword"):
+            TBA(["q0", "q1"], ["q0"], [name], [("q0", None, [name], "q1")], ["q1"])

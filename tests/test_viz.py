@@ -400,7 +400,7 @@ def test_every_result_value_has_a_plot_method(paper_plan):
         (run, ["G F g  (cost 1.5)", "g"]),
         (search_accepting_run(T, parse_mitl("F[0,2] g"), horizon=2), ["F[0,2] g  (cost 1)"]),
         (find_accepting_run(WTS(["s"], ["s"], [("s", "s", 1)]), parse_mitl("true"), horizon=0), ["true  (cost 0)"]),
-        (T, ["a", "b\n{g}", "1", "2", "0.5"]),
+        (T, ["a", "b\n{g}", "1", "2", "\u21ba 0.5"]),
         (WTS(["s"], ["s"], []), ["s"]),
         (tba_from_mitl("F[0.5,1.7] green & G !red"), ["F[0.5,1.7] green & G !red", "c0 < 1.7"]),
         (tba_from_mitl("true"), []),

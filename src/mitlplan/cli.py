@@ -329,7 +329,10 @@ def _cmd_tba(args: argparse.Namespace) -> int:
     if picture:  # through Graphviz when `dot` is installed; else the .dot file beside it, and how to render it
         from .viz.graphviz import render_dot
 
-        result = render_dot(text, args.output)
+        try:
+            result = render_dot(text, args.output)
+        except RuntimeError as exc:  # Graphviz itself failed (e.g. a format it was built without)
+            raise MitlplanError(f"{args.output}: {exc}") from None
         print(result.message)
         return 0
     if args.output:
@@ -455,7 +458,9 @@ def main(argv: Sequence[str] | None = None) -> int:
     func: Callable[[argparse.Namespace], int] = args.func
 
     def show_warning(message, category, filename, lineno, file=None, line=None) -> None:
-        print(f"mitlplan {args.command}: warning: {message}", file=sys.stderr)
+        from tqdm import tqdm  # above any progress bar, not into it
+
+        tqdm.write(f"mitlplan {args.command}: warning: {message}", file=sys.stderr)
 
     from .viz.progress import enabled
 

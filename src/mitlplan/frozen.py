@@ -73,7 +73,9 @@ def _register_yaml() -> None:
     """``yaml.safe_dump`` writes a FrozenDict as the mapping it is (PyYAML's safe dumper takes exact types only)."""
     import yaml
 
-    for dumper in (yaml.SafeDumper, yaml.Dumper):
+    for dumper in (yaml.SafeDumper, yaml.Dumper, getattr(yaml, "CSafeDumper", None), getattr(yaml, "CDumper", None)):
+        if dumper is None:  # PyYAML built without libyaml
+            continue
         dumper.add_representer(FrozenDict, lambda d, data: d.represent_dict(dict(data)))
 
 

@@ -106,7 +106,8 @@ def _as_geometry(shape: object, what: str) -> tuple[Polygon | None, tuple[tuple[
         poly = Polygon(pts)
         if not poly.is_valid or poly.area <= 0:  # perhaps a box of another dimension written as pairs
             hint = (f" (three or more pairs are read as a polygon's vertices; a box in {len(pts)}-D is written "
-                    f"Box({', '.join(map(str, pts))}))" if all(lo < hi for lo, hi in pts) else "")  # fmt: skip
+                    f"Box({', '.join(str(tuple(p)) for p in shape)}))" if all(lo < hi for lo, hi in pts)
+                    else "")  # fmt: skip
             why = explain_validity(poly) if not poly.is_valid else "zero area"
             raise GeometryError(f"{what} is not a valid polygon: {why}{hint}")
     if not poly.is_valid:

@@ -226,6 +226,9 @@ class TBA:
             if q not in seen:
                 raise AutomatonError(f"initial location {q!r} is not among the locations")
         clocks = _names(self.clocks, "clock")
+        keyword = next((c for c in clocks if c in ("true", "false")), None)
+        if keyword is not None:  # `true := 0` and `true < 1` would not read back (and are UPPAAL keywords)
+            raise AutomatonError(f"clock name {keyword!r} is a keyword of the constraint syntax; choose another")
         clash = sorted(set(clocks) & seen)
         if clash:
             raise AutomatonError(f"names {clash} are used for both a clock and a location")

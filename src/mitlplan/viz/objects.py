@@ -129,11 +129,13 @@ def plot_graph(nodes: Sequence[Hashable], edges: Sequence[tuple], ax=None, *, no
         text = e[2] if len(e) > 2 else (edge_text(e[0], e[1]) if edge_text else "")
         if text:
             texts.setdefault((a, b), []).append(str(text))
-    if len(nodes) <= 2:
-        pos = {k: (float(k), 0.0) for k in range(len(nodes))}
-    else:
-        pos = nx.kamada_kawai_layout(graph) if nx.is_connected(graph.to_undirected()) else nx.spring_layout(
-            graph, seed=seed)  # fmt: skip
+    pos = _layout(graph, seed)
+    points = np.array([pos[k] for k in range(len(nodes))], dtype=float).reshape(-1, 2)
+    lo, hi = points.min(axis=0), points.max(axis=0)
+    pad = 0.3 * max(float((hi - lo).max()), 1.0)
+    limits = ((lo[0] - pad, hi[0] + pad), (lo[1] - pad, hi[1] + pad))
+    ax.set_xlim(*limits[0])  # the limits first: networkx shortens arrows in display coordinates
+    ax.set_ylim(*limits[1])
     labels = {k: (node_text or str)(n) for k, n in enumerate(nodes)}
     accept = [index[n] for n in accepting]
     if accept:
@@ -141,27 +143,51 @@ def plot_graph(nodes: Sequence[Hashable], edges: Sequence[tuple], ax=None, *, no
                                ax=ax)  # fmt: skip
     nx.draw_networkx_nodes(graph, pos, node_size=1000, node_color="#eef3fb", edgecolors="#333333", ax=ax)
     nx.draw_networkx_labels(graph, pos, labels=labels, font_size=8, ax=ax)
-    loops = [(a, b) for a, b in graph.edges if a == b]
     others = [(a, b) for a, b in graph.edges if a != b]
     style = {"arrows": directed, "node_size": 1000, "ax": ax}
-    bend = {"connectionstyle": "arc3,rad=0.12"} if directed else {}  # two directions of an edge apart
+    rad = 0.12 if directed else 0.0  # the two directions of an edge bent apart
+    bend = {"connectionstyle": f"arc3,rad={rad}"} if directed else {}
     nx.draw_networkx_edges(graph, pos, edgelist=others, **bend, **style)
-    nx.draw_networkx_edges(graph, pos, edgelist=loops, **style)
-    nx.draw_networkx_edge_labels(graph, pos, edge_labels={e: " | ".join(t) for e, t in texts.items() if e[0] != e[1]},
-                                 font_size=7, ax=ax, **bend)  # fmt: skip
-    for (a, _b), t in texts.items():
-        if a == _b:  # a self-loop's text above its node
-            x, y = pos[a]
-            ax.annotate(" | ".join(t), (x, y), xytext=(0, 24), textcoords="offset points", ha="center", fontsize=7)
+    for (a, b), t in texts.items():  # at the middle of the bent edge (matplotlib's arc3 control point, halfway)
+        if a != b:
+            (xa, ya), (xb, yb) = pos[a], pos[b]
+            x, y = (xa + xb) / 2 + rad * (yb - ya) / 2, (ya + yb) / 2 - rad * (xb - xa) / 2
+            ax.text(x, y, " | ".join(t), ha="center", va="center", fontsize=7, zorder=4,
+                    bbox={"boxstyle": "round,pad=0.15", "facecolor": "white", "edgecolor": "none", "alpha": 0.85})
+    for a in sorted({a for a, b in graph.edges if a == b}):  # a self-loop: a loop sign and its text on the node
+        x, y = pos[a]
+        ax.annotate("\u21ba " + " | ".join(texts.get((a, a), [])), (x, y), xytext=(0, 19), textcoords="offset points",
+                    ha="center", va="bottom", fontsize=7.5, color="#333333")  # fmt: skip
     for n in initial:
         x, y = pos[index[n]]
         ax.annotate("", (x, y), xytext=(-40, 0), textcoords="offset points",
-                    arrowprops={"arrowstyle": "->", "color": "#333333"})  # fmt: skip
+                    arrowprops={"arrowstyle": "->", "color": "#333333", "shrinkB": 17})  # to the node's rim
+    ax.set_xlim(*limits[0])  # as set above (networkx's arrow patches can stretch the data limits)
+    ax.set_ylim(*limits[1])
     ax.set_axis_off()
-    ax.margins(0.15)
     if title:
         ax.set_title(title)
     return fig
+
+
+def _layout(graph, seed: int) -> dict:
+    """Node positions: a circle in the nodes' order for up to 8 nodes; beyond, Kamada-Kawai (spring, seeded, when
+    disconnected), or the circle when that puts two nodes nearly on top of each other (symmetric graphs)."""
+    import networkx as nx
+
+    n = graph.number_of_nodes()
+    if n <= 2:
+        return {k: (float(k), 0.0) for k in range(n)}
+    if n <= 8:
+        return nx.circular_layout(graph)
+    connected = nx.is_connected(graph.to_undirected())
+    pos = nx.kamada_kawai_layout(graph) if connected else nx.spring_layout(graph, seed=seed)
+    points = np.array([pos[k] for k in range(n)])
+    gaps = np.linalg.norm(points[:, None, :] - points[None, :, :], axis=2) + np.eye(n) * 1e9
+    extent = float(np.ptp(points, axis=0).max()) or 1.0
+    if gaps.min() < 0.25 * extent / max(1.0, np.sqrt(n)):
+        return nx.circular_layout(graph)
+    return pos
 
 
 def plot_wts(wts, ax=None, *, title: str | None = None, **kwargs):
@@ -307,6 +333,8 @@ def plot_simulation(simulation, ax=None, *, names: Sequence[str] | None = None, 
     x = np.asarray(simulation.x, dtype=float)
     n, dim = x.shape[1], x.shape[2]
     names = [str(k) for k in range(n)] if names is None else [str(s) for s in names]
+    if len(names) != n:
+        raise ValueError(f"names must name the {n} agents of the simulation, got {len(names)}: {names!r}")
     if dim == 2:
         if decomposition is not None:
             from .plots import plot_decomposition
