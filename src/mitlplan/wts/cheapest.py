@@ -117,7 +117,16 @@ def cheapest_lasso(
 
 def small_enough(system) -> bool:
     """Whether ``system`` is an explicit WTS (a :class:`~mitlplan.wts.search.WTSView`) of at most
-    :data:`MAX_STATES` states, whose lassos :func:`cheapest_lasso` goes through (within its work bounds)."""
+    :data:`MAX_STATES` states, whose lassos :func:`cheapest_lasso` goes through (within its work bounds).
+
+    Examples
+    --------
+    >>> from mitlplan import WTS
+    >>> from mitlplan.wts.search import WTSView
+    >>> T = WTS(["a", "b"], ["a"], [("a", "b", 1), ("b", "a", 1)])
+    >>> small_enough(WTSView(T)), small_enough(T)  # a view of an explicit WTS, not the WTS itself
+    (True, False)
+    """
     wts = getattr(system, "wts", None)
     return wts is not None and len(wts.states) <= MAX_STATES
 
@@ -125,7 +134,15 @@ def small_enough(system) -> bool:
 def enumerable(system, scale: int, bound: int) -> bool:
     """Whether the enumeration below ``bound`` ticks surely finishes within :data:`MAX_PATHS` paths: at most that
     many paths of ``system`` (a :func:`small_enough` one) are shorter than ``bound``, counted per (time, state)
-    without listing them."""
+    without listing them.
+
+    Examples
+    --------
+    >>> from mitlplan import WTS
+    >>> from mitlplan.wts.search import WTSView
+    >>> enumerable(WTSView(WTS(["a", "b"], ["a"], [("a", "b", 1), ("b", "a", 1)])), 1, 10)
+    True
+    """
     moves = _move_table(system, scale)
     pending: dict[int, dict] = {0: dict.fromkeys(system.initial_states(), 1)}
     times = [0]

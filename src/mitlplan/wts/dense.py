@@ -106,6 +106,18 @@ def build_dense_product(wts: WTS, product, *, max_automaton_states: int = MAX_AU
 
     ``product`` is the on-the-fly :class:`~mitlplan.wts.search._Product` over ``WTSView(wts)`` (breakpoint
     nodes); its caches of automaton steps are shared.
+
+    Examples
+    --------
+    >>> from mitlplan import WTS, parse_mitl
+    >>> from mitlplan.automata.alternating import FormulaAutomaton
+    >>> from mitlplan.wts.search import Budget, WTSView, _Product
+    >>> T = WTS(["a", "b"], ["a"], [("a", "b", 1), ("b", "a", 1)], {"b": {"g"}})
+    >>> product = _Product(WTSView(T), FormulaAutomaton(parse_mitl("G F g"), scale=1), 1, Budget(None, None),
+    ...                    T.durations())
+    >>> dense = build_dense_product(T, product)
+    >>> dense.n_nodes, dense.graph.nnz, dense.node(0)[0]
+    (6, 6, 'a')
     """
     states = wts.states
     index = {s: k for k, s in enumerate(states)}
@@ -264,7 +276,22 @@ def dense_lasso_search(dense: DenseProduct, budget, *, min_weight: int = 1) -> t
     """The cheapest lasso through an accepting node, as ``(path, loop_start, closing)`` (the format of
     :func:`mitlplan.wts.search.lasso_search`); None when there is none. The reachable product nodes count as
     the states of ``budget``; when they would exceed its ``max_states`` the search returns ``"budget"``
-    without searching (the caller then searches on the fly, which enforces the budget its own way)."""
+    without searching (the caller then searches on the fly, which enforces the budget its own way).
+
+    Examples
+    --------
+    >>> from mitlplan import WTS, parse_mitl
+    >>> from mitlplan.automata.alternating import FormulaAutomaton
+    >>> from mitlplan.wts.search import Budget, WTSView, _Product
+    >>> T = WTS(["a", "b"], ["a"], [("a", "b", 1), ("b", "a", 1)], {"b": {"g"}})
+    >>> product = _Product(WTSView(T), FormulaAutomaton(parse_mitl("G F g"), scale=1), 1, Budget(None, None),
+    ...                    T.durations())
+    >>> path, loop_start, closing = dense_lasso_search(build_dense_product(T, product), Budget(None, None))
+    >>> [node[0] for node, _weight, _action in path], loop_start, closing[1]
+    (['a', 'b', 'a'], 1, 1)
+    >>> dense_lasso_search(build_dense_product(T, product), Budget(2, None))  # 6 nodes reachable: over the budget
+    'budget'
+    """
     g = dense.graph
     dist, pred, _sources = dijkstra(g, directed=True, indices=dense.initial, return_predecessors=True, min_only=True)
     reached = np.isfinite(dist)

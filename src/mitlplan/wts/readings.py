@@ -102,6 +102,18 @@ def warn_short_run(phi: ast.Formula, word: TimedWord) -> bool:
 
     That is, when it does not satisfy :func:`strong` of ``phi``: some ``G``, ``R`` or ``WX`` that the verdict rests
     on has a window running past the word's end, so a longer run may violate ``phi``.
+
+    Examples
+    --------
+    >>> import warnings
+    >>> from mitlplan import TimedWord, parse_mitl
+    >>> with warnings.catch_warnings(record=True) as caught:
+    ...     warnings.simplefilter("always")
+    ...     print(warn_short_run(parse_mitl("G[0,5] a"), TimedWord.finite([({"a"}, 0), ({"a"}, 1)])),
+    ...           warn_short_run(parse_mitl("F[0,1] a"), TimedWord.finite([({"a"}, 0)])))
+    True False
+    >>> str(caught[0].message).split(" only")[0]
+    'the run found ends at time 1 and meets G[0,5] a'
     """
     if holds(strong(phi), word):
         return False
