@@ -257,11 +257,12 @@ def _note_missing_figures(plan, figures: bool) -> None:
     if not figures:
         return
     if plan.status != "solved":
-        from .viz.report import FIGURES
+        from .viz.report import FIGURES, drawable
 
-        drawn = "workspace, reach" if plan.problem.horizon is not None else "workspace"
-        missing = ", ".join(kind for kind, _h, _c in FIGURES if kind not in drawn.split(", "))
-        if plan.problem.decomposition.dim != 2:
+        kinds = drawable(plan)
+        drawn = ", ".join(kinds)
+        missing = ", ".join(kind for kind, _h, _c in FIGURES if kind not in kinds)
+        if not kinds:
             print(f"figures: the spatial ones need a 2-D workspace, the others a solved plan (the plan is "
                   f"{plan.status}); report.html written")  # fmt: skip
         else:

@@ -19,6 +19,27 @@ from ..errors import AutomatonError, TimeValueError
 from ..exact import format_fraction, to_fraction
 
 IDENTIFIER = re.compile(r"[A-Za-z_][A-Za-z0-9_]*\Z")
+_CONSTANT_NAMES = ("true", "false")  # the constraint syntax's constants: no clock may be named so
+
+
+def check_clock_name(name: object) -> str:
+    """``name`` when it can name a clock (an identifier other than ``true``/``false``, which ``true < 1`` and
+    ``true := 0`` would read as the constant, and UPPAAL as a keyword), else an :class:`AutomatonError`.
+
+    Examples
+    --------
+    >>> check_clock_name("c0")
+    'c0'
+    >>> check_clock_name("true")
+    Traceback (most recent call last):
+    ...
+    mitlplan.errors.AutomatonError: clock name 'true' is a keyword of the constraint syntax; choose another
+    """
+    if not isinstance(name, str) or not IDENTIFIER.match(name):
+        raise AutomatonError(f"clock name {name!r} is not an identifier [A-Za-z_][A-Za-z0-9_]*")
+    if name in _CONSTANT_NAMES:
+        raise AutomatonError(f"clock name {name!r} is a keyword of the constraint syntax; choose another")
+    return name
 OPERATORS = ("<", "<=", "==", ">=", ">")
 _OP_ALIASES = {"=": "=="}
 _NEGATED = {"<": ">=", "<=": ">", "==": None, ">=": "<", ">": "<="}
@@ -324,10 +345,7 @@ class ClockAtom(ClockConstraint):
     precedence = 9
 
     def __post_init__(self) -> None:
-        if not isinstance(self.clock, str) or not IDENTIFIER.match(self.clock):
-            raise AutomatonError(f"clock name {self.clock!r} is not an identifier [A-Za-z_][A-Za-z0-9_]*")
-        if self.clock in ("true", "false"):  # the constants' names: `true < 1` would not read back (nor export)
-            raise AutomatonError(f"clock name {self.clock!r} is a keyword of the constraint syntax; choose another")
+        check_clock_name(self.clock)
         op = _OP_ALIASES.get(self.op, self.op)
         if op not in OPERATORS:
             raise AutomatonError(f"clock comparison {self.op!r} is not one of < <= = >= >")

@@ -33,7 +33,7 @@ from xml.sax.saxutils import escape
 
 from ..errors import AutomatonError
 from ..exact import common_denominator
-from ..wts.wts import WTS, dot_id
+from ..wts.wts import WTS, _one_line, dot_id
 from ..wts.wts import _dot_escape as _dot
 from .explicit import product_to_dot
 from .tba import IDENTIFIER, TBA, ClockAtom, label_holds
@@ -91,11 +91,6 @@ def _identifier(name: object) -> str:
     if not isinstance(name, str) or not IDENTIFIER.match(name):
         raise AutomatonError(f"name {name!r} is not an identifier [A-Za-z_][A-Za-z0-9_]*")
     return name
-
-
-def _comment(text: str) -> str:
-    """``text`` on one line, for a ``#`` comment (line breaks written as ``\\n``)."""
-    return text.replace("\r\n", "\\n").replace("\n", "\\n").replace("\r", "\\n")
 
 
 def _start_name(taken: Iterable[str]) -> str:
@@ -268,7 +263,7 @@ def wts_tba_to_tck(wts: WTS, tba: TBA, *, name: str = "wts_tba") -> str:
     for s in wts.states:
         out = wts.successors(s)
         attrs = f"invariant: wts_y<={int(max(t.duration for t in out) * scale)}" if out else ""
-        lines.append(f"# {ids[s]} = {_comment(str(s))}, label {_class_text(wts.label(s))}")
+        lines.append(f"# {ids[s]} = {_one_line(str(s))}, label {_class_text(wts.label(s))}")
         lines.append(f"location:WTS:{ids[s]}{{{attrs}}}")
     for s in wts.initial:
         lines.append(f"edge:WTS:start:{ids[s]}:{events[wts.label(s) & tba.atoms]}{{}}")

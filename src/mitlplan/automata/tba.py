@@ -52,6 +52,7 @@ from .clocks import (  # noqa: F401 - re-exported: the TBA's clock constraints
     _check_constraint,
     _compile,
     _dnf,
+    check_clock_name,
     conjunction,
     disjunction,
 )
@@ -225,10 +226,7 @@ class TBA:
         for q in initial:
             if q not in seen:
                 raise AutomatonError(f"initial location {q!r} is not among the locations")
-        clocks = _names(self.clocks, "clock")
-        keyword = next((c for c in clocks if c in ("true", "false")), None)
-        if keyword is not None:  # `true := 0` and `true < 1` would not read back (and are UPPAAL keywords)
-            raise AutomatonError(f"clock name {keyword!r} is a keyword of the constraint syntax; choose another")
+        clocks = tuple(check_clock_name(c) for c in _names(self.clocks, "clock"))
         clash = sorted(set(clocks) & seen)
         if clash:
             raise AutomatonError(f"names {clash} are used for both a clock and a location")

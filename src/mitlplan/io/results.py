@@ -6,6 +6,7 @@ import errno
 import json
 import os
 import tempfile
+from functools import lru_cache
 from pathlib import Path
 
 
@@ -167,6 +168,18 @@ def load_yaml(text: str, *, name: str | None = None) -> object:
     ...     print(type(exc).__name__, "|", exc.problem)
     ConstructorError | found the key 'dt' twice (first on line 1)
     """
+    loader = _unique_key_loader()(text)
+    if name is not None:
+        loader.name = name
+    try:
+        return loader.get_single_data()
+    finally:
+        loader.dispose()
+
+
+@lru_cache(maxsize=1)
+def _unique_key_loader():
+    """PyYAML's safe loader with mappings that refuse a key given twice (the class made once, on first use)."""
     import yaml
 
     class UniqueKeyLoader(yaml.SafeLoader):
@@ -191,13 +204,7 @@ def load_yaml(text: str, *, name: str | None = None) -> object:
         return loader.construct_mapping(node, deep=deep)
 
     UniqueKeyLoader.add_constructor(yaml.resolver.BaseResolver.DEFAULT_MAPPING_TAG, mapping)
-    loader = UniqueKeyLoader(text)
-    if name is not None:
-        loader.name = name
-    try:
-        return loader.get_single_data()
-    finally:
-        loader.dispose()
+    return UniqueKeyLoader
 
 
 def load_json(text: str) -> object:

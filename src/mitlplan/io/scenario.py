@@ -302,14 +302,11 @@ def _polygon(points: list):
 def _format_errors(exc: ValidationError, source: str, data: dict | None = None) -> str:
     """One line per error, ``path: message``; under ``agents`` the path names the agent (``agents.r2.start``, as the
     problem's own errors do) when the file gives it a name of its own, else its position (``agents.1``)."""
-    names = {}
     agents = (data or {}).get("agents")
-    for k, agent in enumerate(agents if isinstance(agents, list) else []):
-        if isinstance(agent, dict) and isinstance(agent.get("name"), str) and agent["name"].strip():
-            names[k] = agent["name"]
-    unique = {k: n for k, n in names.items()
-              if list(names.values()).count(n) == 1 and n.isprintable() and not n.isdigit()
-              and "." not in n and n == n.strip()}  # a name that reads as one part of a dotted path  # fmt: skip
+    names = [a.get("name") if isinstance(a, dict) else None for a in (agents if isinstance(agents, list) else [])]
+    unique = {k: n for k, n in enumerate(names)  # a name that reads as one part of a dotted path, and only once
+              if isinstance(n, str) and n and n == n.strip() and n.isprintable() and not n.isdigit() and "." not in n
+              and names.count(n) == 1}  # fmt: skip
     lines = []
     for err in exc.errors():
         loc = tuple(p for p in err["loc"] if not (isinstance(p, str) and p.startswith(_FORM)))

@@ -374,10 +374,11 @@ class _Moves:
             distinct = np.unique(configs)
             cache = self.cache[i][k]  # configuration -> start of its move
             target = self.ids.cell_id[self.fixed[i][k + 1]]
-            for q in distinct.tolist():
+            qs = distinct.tolist()
+            for q in qs:
                 if q not in cache:
                     cache[q] = flat.extend([target], [q], [0])
-            starts = np.array([cache[q] for q in distinct.tolist()], dtype=np.int64)[np.searchsorted(distinct, configs)]
+            starts = np.array([cache[q] for q in qs], dtype=np.int64)[np.searchsorted(distinct, configs)]
             return (starts, np.ones(len(rows), dtype=np.int64), *(a[: flat.size] for a in flat.arrays))
         local = np.take(rows, self.columns[i], axis=1)
         first, inverse = _first_rows(local)

@@ -78,7 +78,7 @@ def plot_run(run, ax=None, *, title: str | None = None, figsize=(7.0, 3.2)):
     return fig
 
 
-def plot_graph(nodes: Sequence[Hashable], edges: Sequence[tuple], ax=None, *, node_text=None, edge_text=None,
+def plot_graph(nodes: Sequence[Hashable], edges: Sequence[tuple], ax=None, *, node_text=None,
                initial: Sequence[Hashable] = (), accepting: Sequence[Hashable] = (), directed: bool = True,
                title: str | None = None, figsize=(6.4, 4.8), seed: int = 0):  # fmt: skip
     """A small graph drawn with networkx: node texts, edge texts, arrows into the initial nodes, a double ring
@@ -94,8 +94,6 @@ def plot_graph(nodes: Sequence[Hashable], edges: Sequence[tuple], ax=None, *, no
         Draw into these axes.
     node_text : callable, optional
         ``node_text(node)``: the text written on a node (default ``str``).
-    edge_text : callable, optional
-        Unused when the edges carry their text; else ``edge_text(source, target)``.
     initial, accepting : sequence of hashable, optional
         Marked nodes.
     directed : bool, optional
@@ -125,10 +123,11 @@ def plot_graph(nodes: Sequence[Hashable], edges: Sequence[tuple], ax=None, *, no
     texts: dict = {}
     for e in edges:
         a, b = index[e[0]], index[e[1]]
+        if not directed and a > b:  # one edge, one key, one text place
+            a, b = b, a
         graph.add_edge(a, b)
-        text = e[2] if len(e) > 2 else (edge_text(e[0], e[1]) if edge_text else "")
-        if text:
-            texts.setdefault((a, b), []).append(str(text))
+        if len(e) > 2 and e[2]:
+            texts.setdefault((a, b), []).append(str(e[2]))
     pos = _layout(graph, seed)
     points = np.array([pos[k] for k in range(len(nodes))], dtype=float).reshape(-1, 2)
     lo, hi = points.min(axis=0), points.max(axis=0)

@@ -42,6 +42,24 @@ FIGURES = (
 SPATIAL = frozenset({"workspace", "plan", "reach"})
 
 
+def drawable(plan) -> list[str]:
+    """The kinds of :data:`FIGURES` that :func:`write_figures` draws for ``plan``: the spatial ones only in 2-D, and
+    without a run (an unsolved plan) only the workspace and, over a finite horizon, the reachable cells (which
+    show why a goal is missed).
+
+    Examples
+    --------
+    >>> from types import SimpleNamespace as NS
+    >>> unsolved = NS(run=None, simulation=None, problem=NS(horizon=6, decomposition=NS(dim=2)))
+    >>> drawable(unsolved)
+    ['workspace', 'reach']
+    """
+    solved = plan.run is not None and plan.simulation is not None
+    two_d = plan.problem.decomposition.dim == 2
+    unsolved = ("workspace", "reach") if plan.problem.horizon is not None else ("workspace",)
+    return [k for k, _h, _c in FIGURES if (two_d or k not in SPATIAL) and (solved or k in unsolved)]
+
+
 @dataclass(frozen=True)
 class _Figure:
     kind: str
@@ -97,9 +115,8 @@ def write_figures(plan, folder: str | Path, *, title: str | None = None, dpi: in
     solved = plan.run is not None and plan.simulation is not None
     two_d = plan.problem.decomposition.dim == 2
     seconds: dict[str, float] = {}
-    # without a run: the workspace, and the reachable cells over a finite horizon (they show why a goal is missed)
-    unsolved = ("workspace", "reach") if plan.problem.horizon is not None else ("workspace",)
-    todo = [f for f in FIGURES if (two_d or f[0] not in SPATIAL) and (solved or f[0] in unsolved)]
+    kinds = drawable(plan)
+    todo = [f for f in FIGURES if f[0] in kinds]
     skipped = [f for f in FIGURES if f not in todo]
     bar = progress(total=len(todo) + int(animation and solved and two_d) + int(report), desc="figures", unit="file")
     with bar:

@@ -229,18 +229,15 @@ def plot_timing(plan, ax=None, *, agents=None, title: str | None = None, figsize
         # lane 0: the labels of the cell at every sample (all services of the cell; bold: the agent's own)
         lane = len(obls[i])
         rotate = max((len(",".join(sorted(dec.labels(c)))) for c in rep.cells), default=0) > 3
+        seen = [(dec.labels(cell), rep.word.labels_at(k)) for k, cell in enumerate(rep.cells)]  # (cell's, agent's)
         stretch: list[int] = []  # consecutive samples with the same labels: their text written once, centred
-        for k, cell in enumerate(rep.cells):
-            full = dec.labels(cell)
-            mine = rep.word.labels_at(k)
+        for k, (full, mine) in enumerate(seen):
             face = colours.get(full, "#dddddd")
             a.add_patch(Rectangle((k * dt - dt / 2, lane - 0.36), dt, 0.72, facecolor=face, alpha=0.8 if mine else
                                   0.35, edgecolor="#222222" if mine else "#999999",
                                   linewidth=1.6 if mine else 0.5, zorder=2))  # fmt: skip
             stretch.append(k)
-            following = k + 1 < len(rep.cells) and (
-                dec.labels(rep.cells[k + 1]), rep.word.labels_at(k + 1)) == (full, mine)  # fmt: skip
-            if following and len(rep.cells) > 24:  # many samples: one text per stretch, else one per sample
+            if k + 1 < len(seen) and seen[k + 1] == seen[k] and len(seen) > 24:  # many samples: one text a stretch
                 continue
             text = ",".join(sorted(mine)) if mine else ",".join(sorted(full))
             if text:

@@ -576,10 +576,14 @@ class WTS:
         }
 
 
-def _dot_escape(text: str) -> str:
-    """``text`` for the inside of a double-quoted DOT string (a line break written as the escape ``\\n``)."""
-    text = text.replace("\\", "\\\\").replace('"', '\\"')
+def _one_line(text: str) -> str:
+    """``text`` with its line breaks written as the escape ``\\n`` (a DOT string, a ``#`` comment of an export)."""
     return text.replace("\r\n", "\\n").replace("\n", "\\n").replace("\r", "\\n")
+
+
+def _dot_escape(text: str) -> str:
+    """``text`` for the inside of a double-quoted DOT string."""
+    return _one_line(text.replace("\\", "\\\\").replace('"', '\\"'))
 
 
 _PLAIN_ID = re.compile(r"[A-Za-z_][A-Za-z0-9_]*")
