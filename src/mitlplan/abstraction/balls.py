@@ -285,6 +285,9 @@ class BallQueries:
         r = full - self.ball_margin
         if full <= 0 or r <= 0:  # a radius of 0 (the cell holding the centre), or no disk left by the margin
             return set_pairs(self._cells_in_ball(p, full) for p in pts)
+        if len(pts) * (_SINGLE_COST + (2 * full / hx + 2) * (2 * full / hy + 2)) <= _BATCH_COST:
+            # few centres or small windows: the single queries themselves are faster than the array set-up
+            return set_pairs(self._cells_in_disk(x, y, full) for x, y in pts.tolist())
         cx, cy = pts[:, 0], pts[:, 1]  # the window of _cells_in_disk per centre, with its arithmetic (clipped
         # to one box past the grid before the cast to integers, which changes no window: it still misses the grid)
         i0 = np.clip(np.floor((cx - full - x0) / hx), 0, nx_).astype(np.int64)
@@ -492,6 +495,12 @@ class BallQueries:
         for _, cid in entries:
             seen.setdefault(cid, None)
         return tuple(seen)
+
+
+# the cost model of cells_in_disks_pairs, in units of one box test of the single query's loop (about 0.45 us):
+# a single query costs _SINGLE_COST plus one unit per box of its window, the batched one _BATCH_COST to set up
+_SINGLE_COST = 13
+_BATCH_COST = 800
 
 
 def set_pairs(sets) -> tuple[np.ndarray, np.ndarray]:

@@ -215,13 +215,27 @@ class WTS:
         frozenset of str
             Its label set (empty when unlabelled).
 
+        Raises
+        ------
+        WTSError
+            If ``state`` is not a state.
+
         Examples
         --------
         >>> T = WTS(["a", "b"], ["a"], [("a", "b", 1)], {"a": {"green"}})
         >>> sorted(T.label("a")), sorted(T.label("b"))
         (['green'], [])
+        >>> T.label("c")
+        Traceback (most recent call last):
+        ...
+        mitlplan.errors.WTSError: 'c' is not a state of this WTS
         """
-        return self.labels.get(state, frozenset())
+        found = self.labels.get(state)
+        if found is not None:
+            return found
+        if state in self._out:
+            return frozenset()
+        raise WTSError(f"{state!r} is not a state of this WTS")
 
     def successors(self, state: State) -> tuple[Transition, ...]:
         """The outgoing transitions of a state, in the order given.
