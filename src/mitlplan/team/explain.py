@@ -14,7 +14,7 @@ from typing import TYPE_CHECKING
 from ..errors import SearchBudgetExceeded
 from ..exact import format_fraction
 from ..logic import ast
-from .synthesis import TeamModel, post_of_cells, reachable_cells
+from .model import TeamModel, post_of_cells, reachable_cells
 
 if TYPE_CHECKING:
     from .plan import Problem

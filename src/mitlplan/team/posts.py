@@ -13,7 +13,7 @@ import numpy as np
 from ..abstraction.balls import set_pairs
 from ..abstraction.transitions import transition_coefficients
 from .geometry import post_geometry
-from .synthesis import TeamModel
+from .model import TeamModel
 
 
 def build_team_model(problem, *, exact_neighbour_sums: bool = False) -> TeamModel:

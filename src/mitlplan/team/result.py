@@ -18,8 +18,8 @@ from ..exact import format_fraction
 from ..logic import ast
 from ..logic.semantics import holds
 from ..logic.words import TimedWord
+from .model import JointRun
 from .replan import overshooting_agents
-from .synthesis import JointRun
 
 if TYPE_CHECKING:
     from .plan import Problem

@@ -547,7 +547,7 @@ def reachable_per_step(plan, *, horizon: int | None = None) -> list[list[frozens
     --------
     >>> reach = reachable_per_step(plan, horizon=3)   # doctest: +SKIP
     """
-    from ..team.synthesis import reachable_cells
+    from ..team.model import reachable_cells
 
     p = plan.problem
     if horizon is None:
