@@ -123,3 +123,23 @@ def test_check_missing_file(tmp_path, capsys):
     assert main(["check", "F a", str(tmp_path / "nope.json")]) == 2
     err = capsys.readouterr().err
     assert "does not exist" in err and "Traceback" not in err
+
+
+def test_check_warns_about_atoms_no_position_has_and_about_swapped_arguments(tmp_path, capsys):
+    path = _write(tmp_path, R1)
+    assert main(["check", "F[2,5] gren", path]) == 1
+    captured = capsys.readouterr()
+    assert captured.out.startswith("violated")
+    assert "warning: atoms ['gren'] of the formula label no position of the word (they are always false)" in (
+        captured.err)
+    assert main(["check", path, "F a"]) == 2
+    err = capsys.readouterr().err
+    assert f"({path!r} is a file: the formula comes first, then the file)" in err and "Traceback" not in err
+
+
+def test_version(capsys):
+    from mitlplan import __version__
+
+    with pytest.raises(SystemExit) as info:
+        main(["--version"])
+    assert info.value.code == 0 and capsys.readouterr().out.strip() == f"mitlplan {__version__}"

@@ -24,7 +24,7 @@ def test_plan_prints_run_and_writes_json(tmp_path, capsys):
 def test_plan_json_onto_a_directory_is_one_clear_error(tmp_path, capsys):
     assert main(["plan", "examples/paper_wts.yaml", "G F green", "--json", str(tmp_path)]) == 2
     err = capsys.readouterr().err
-    assert f"is a directory, expected a file path: '{tmp_path}'" in err and "Traceback" not in err
+    assert f"--json {tmp_path}: is a folder; give a file name" in err and "Traceback" not in err
     assert list(tmp_path.iterdir()) == []  # no temporary file left behind
 
 
@@ -211,3 +211,36 @@ def test_a_scenario_given_to_plan_and_a_wts_given_to_solve_say_which_command_rea
     assert "states: unknown key" in err and "looks like a weighted transition system" in err
     assert "mitlplan plan FILE FORMULA" in err
     assert not (tmp_path / "out").exists()
+
+
+def test_file_options_are_checked_before_any_work(tmp_path, capsys):
+    """``plan --json`` and ``tba --output`` name the option and the obstacle, before planning or printing a run."""
+    afile = tmp_path / "afile"
+    afile.write_text("x", encoding="utf-8")
+    assert main(["plan", "examples/paper_wts.yaml", "G F green", "--json", str(afile / "run.json")]) == 2
+    captured = capsys.readouterr()
+    assert f"--json {afile / 'run.json'}: {afile} is a file, so the folder cannot be created" in captured.err
+    assert "run satisfying" not in captured.out
+    assert main(["tba", "F[1,2] a", "--output", str(tmp_path)]) == 2
+    assert f"--output {tmp_path}: is a folder; give a file name" in capsys.readouterr().err
+    assert main(["plan", "examples/paper_wts.yaml", "G F green", "--json", str(tmp_path / "new" / "run.json")]) == 0
+    assert json.loads((tmp_path / "new" / "run.json").read_text(encoding="utf-8"))["status"] == "found"
+
+
+def test_integer_options_are_named_in_their_errors(capsys):
+    assert main(["plan", "examples/paper_wts.yaml", "G F green", "--horizon", "-1"]) == 2
+    assert "--horizon must be a whole number of transitions >= 0, got -1" in capsys.readouterr().err
+    assert main(["tba", "F[1,2] a", "--max-locations", "0"]) == 2
+    assert "--max-locations must be a whole number >= 1, got 0" in capsys.readouterr().err
+
+
+def test_an_interrupt_is_one_line_and_the_shells_status(monkeypatch, capsys):
+    import mitlplan.cli as cli
+
+    def interrupted(args):
+        raise KeyboardInterrupt
+
+    monkeypatch.setattr(cli, "_cmd_parse", interrupted)
+    assert main(["parse", "F a"]) == 130
+    err = capsys.readouterr().err
+    assert err.strip() == "mitlplan parse: interrupted" and "Traceback" not in err

@@ -53,6 +53,9 @@ def test_exact_endpoints():
         ("F[0,1] inf", "keyword", 7),
         ("a & G[0,1] b & F[3/0,4] c", "bad interval bound.*'3/0'", 17),
         ("F[0,0/0] a", "bad interval bound.*'0/0'", 4),
+        ("F Red", r"'Red' is not an atom: atoms begin with a lowercase letter.*did you mean 'red'\?", 2),
+        ("F[0,1] Water", r"'Water' is not an atom.*did you mean 'water'\?", 7),
+        ("a & F[0,1] B", r"'B' is not an atom.*did you mean 'b'\?", 11),
     ],
 )
 def test_syntax_errors(text, message, position):
@@ -95,3 +98,9 @@ def test_a_formula_that_is_not_text_is_a_syntax_error_and_a_type_error(value):
     with pytest.raises(MITLSyntaxError, match=rf"a formula must be a string, got {type(value).__name__}") as info:
         parse_mitl(value)
     assert isinstance(info.value, TypeError) and isinstance(info.value, ValueError)
+
+
+def test_an_operator_at_a_wrong_place_gets_no_capital_word_note():
+    with pytest.raises(MITLSyntaxError) as info:
+        parse_mitl("a F b")
+    assert "is not an atom" not in str(info.value)

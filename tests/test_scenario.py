@@ -81,6 +81,16 @@ def test_unknown_service_in_formula(base):
         _problem(base)
 
 
+def test_a_capitalised_service_name_is_read_as_operators_and_the_message_says_so(base):
+    """``Fuel`` lexes as the operator F and the atom ``uel`` (as ``GFa`` is ``G F a``): the unknown-atom message
+    names the word and the service meant."""
+    base["agents"][0]["services"] = ["a", "fuel"]
+    base["agents"][0]["formula"] = "F[0.2,1.2] Fuel"
+    with pytest.raises(ScenarioError, match=r"uses \['uel'\], .*'Fuel' reads as the operator F and the atom 'uel'"
+                                            r".*did you mean 'fuel'\?"):
+        _problem(base)
+
+
 def test_service_no_region_offers(base):
     base["agents"][0]["services"] = ["a", "c"]
     base["agents"][0]["formula"] = "F[0.2,1.2] c"
@@ -139,6 +149,9 @@ def test_other_field_errors_name_their_path(base):
         (("horizon",), True, r"horizon: expected a whole number, got True"),
         (("v_max",), "ten", r"v_max: expected a number, got 'ten'"),
         (("v_max",), float("inf"), r"v_max: Input should be a finite number"),
+        (("v_max",), -1, r"v_max: Input should be greater than 0, got -1$"),
+        (("abstraction", "lam"), 1, r"abstraction\.lam: Input should be less than 1, got 1$"),
+        (("synthesis", "strategy"), "greedy", r"synthesis\.strategy: Input should be 'auto', .*, got 'greedy'$"),
         (("abstraction", "lam"), "half", r"abstraction\.lam: expected a number"),
         (("abstraction", "lam"), float("nan"), r"abstraction\.lam: Input should be a finite number"),
         (("workspace",), 5, r"workspace: workspace must be a box"),

@@ -50,13 +50,33 @@ def _read_structured(path: str) -> object:
         raise MitlplanError(f"{path}: not valid JSON: {exc}") from None
 
 
+def _parse_formula_argument(text: str, parse):
+    """The formula argument parsed; a syntax error in what names an existing file says the arguments may be
+    swapped (``check`` takes the formula first)."""
+    from .errors import MITLSyntaxError
+
+    try:
+        return parse(text)
+    except MITLSyntaxError as exc:
+        if text.strip() and Path(text).is_file():
+            raise MITLSyntaxError(f"{exc.reason} ({text!r} is a file: the formula comes first, then the file)",
+                                  text=exc.text, position=exc.position) from None  # fmt: skip
+        raise
+
+
 def _cmd_check(args: argparse.Namespace) -> int:
-    from .logic.parser import parse_mitl
+    from .errors import warn_user
+    from .logic.ast import atoms
+    from .logic.parser import glued_operator_hint, parse_mitl
     from .logic.semantics import holds
     from .logic.words import TimedWord
 
-    phi = parse_mitl(args.formula)
+    phi = _parse_formula_argument(args.formula, parse_mitl)
     word = TimedWord.from_json(_read_structured(args.wordfile))
+    missing = sorted(atoms(phi) - word.atoms())
+    if missing:  # as plan warns for a WTS: often a typo
+        warn_user(f"atoms {missing} of the formula label no position of the word (they are always false)"
+                  f"{glued_operator_hint(missing[0], word.atoms())}")  # fmt: skip
     verdict = holds(phi, word, args.position)
     print(f"{'satisfied' if verdict else 'violated'}: {phi} at position {args.position} of {word}")
     return 0 if verdict else 1
@@ -70,6 +90,12 @@ def _check_positive_budget(key: str, value) -> None:
         raise ValueError(f"--{key.replace('_', '-')} must be {kind} > 0, got {value!r}")
 
 
+def _check_horizon_option(value) -> None:
+    """``--horizon`` must be a whole number of transitions >= 0 when given."""
+    if value is not None and value < 0:
+        raise ValueError(f"--horizon must be a whole number of transitions >= 0, got {value}")
+
+
 def _cmd_plan(args: argparse.Namespace) -> int:
     from .io.results import write_json_atomic
     from .logic.parser import parse_mitl
@@ -78,6 +104,8 @@ def _cmd_plan(args: argparse.Namespace) -> int:
 
     _check_positive_budget("max_states", args.max_states)
     _check_positive_budget("timeout", args.timeout)
+    _check_horizon_option(args.horizon)
+    _check_out_file("--json", args.json)
     wts = WTS.from_dict(_read_structured(args.wtsfile))
     phi = parse_mitl(args.formula)
     from .errors import SearchBudgetExceeded
@@ -93,7 +121,8 @@ def _cmd_plan(args: argparse.Namespace) -> int:
         print(f"budget exhausted: {exc} ({stats.get('product_states', 0)} product states, "
               f"{stats.get('seconds', 0):.3f} s); no run found yet, and none ruled out")  # fmt: skip
         if args.json:
-            write_json_atomic(args.json, {"status": "budget_exhausted", "reason": str(exc), "stats": stats})
+            data = {"status": "budget_exhausted", "reason": str(exc), "stats": stats}
+            _write_file("--json", args.json, lambda out: write_json_atomic(out, data))
         return 1
     stats = result.stats
     summary = f"{stats['product_states']} product states, {stats['seconds']:.3f} s, {stats.get('method')} search"
@@ -105,7 +134,7 @@ def _cmd_plan(args: argparse.Namespace) -> int:
         print(f"run satisfying {phi} ({summary}):")
         print(result.run)
     if args.json:
-        write_json_atomic(args.json, run_to_json(result))
+        _write_file("--json", args.json, lambda out: write_json_atomic(out, run_to_json(result)))
     return 0 if result.run is not None else 1
 
 
@@ -151,6 +180,27 @@ def _check_out_folder(out: str | None) -> None:
     parent = next((p for p in path.absolute().parents if p.exists()), None)
     if not path.exists() and parent is not None and not parent.is_dir():
         raise MitlplanError(f"--out {out}: {parent} is a file, so the folder cannot be created")
+
+
+def _check_out_file(option: str, out: str | None) -> None:
+    """A file option (``--json``, ``--output``) must name a file whose missing folders can be created, checked before
+    any work is done."""
+    if not out:
+        return
+    path = Path(out)
+    if path.is_dir():
+        raise MitlplanError(f"{option} {out}: is a folder; give a file name")
+    parent = next((p for p in path.absolute().parents if p.exists()), None)
+    if parent is not None and not parent.is_dir():
+        raise MitlplanError(f"{option} {out}: {parent} is a file, so the folder cannot be created")
+
+
+def _write_file(option: str, out: str, write) -> None:
+    """``write(out)``, an OSError (permissions, a full disk) as one error naming the option."""
+    try:
+        write(out)
+    except OSError as exc:
+        raise MitlplanError(f"{option} {out}: cannot write {exc.filename or out} ({exc.strerror or exc})") from None
 
 
 def _write_outputs(plan, out: str, *, figures: bool, title: str | None = None) -> list[str]:
@@ -312,7 +362,8 @@ def _cmd_demo(args: argparse.Namespace) -> int:
     for failure in plan.verification:
         print(f"check failed: {failure}")
     seconds = plan.stats.get("stage_seconds", {})
-    print(f"\nsearch: {plan.stats.get('product_states')} product states; seconds per stage: {seconds}")
+    stages = ", ".join(f"{name} {value:.3f}" for name, value in seconds.items())
+    print(f"\nsearch: {plan.stats.get('product_states')} product states; seconds per stage: {stages}")
     if args.out:
         for path in _write_outputs(plan, args.out, figures=not args.no_figures, title="The paper's example"):
             print(f"wrote {path}")
@@ -326,6 +377,9 @@ def _cmd_tba(args: argparse.Namespace) -> int:
     if picture and args.format != "dot":
         raise MitlplanError(f"{args.output}: a picture is drawn from the DOT text; use --format dot (the default), "
                             f"or a text file name for --format {args.format}")  # fmt: skip
+    if args.max_locations is not None and args.max_locations < 1:
+        raise ValueError(f"--max-locations must be a whole number >= 1, got {args.max_locations}")
+    _check_out_file("--output", args.output)
     text = render_tba(args.formula, args.format, max_locations=args.max_locations)
     if picture:  # through Graphviz when `dot` is installed; else the .dot file beside it, and how to render it
         from .viz.graphviz import render_dot
@@ -339,7 +393,7 @@ def _cmd_tba(args: argparse.Namespace) -> int:
     if args.output:
         from .io.results import write_text_atomic
 
-        write_text_atomic(args.output, text)
+        _write_file("--output", args.output, lambda out: write_text_atomic(out, text))
         print(f"wrote {args.output}")
     else:
         sys.stdout.write(text)
@@ -355,7 +409,10 @@ def build_parser() -> argparse.ArgumentParser:
     >>> args.command, args.scenario, args.strategy, args.quiet_after
     ('solve', 'scenario.yaml', 'centralized', True)
     """
+    from . import __version__
+
     parser = argparse.ArgumentParser(prog="mitlplan", description=__doc__)
+    parser.add_argument("--version", action="version", version=f"mitlplan {__version__}")
     parser.add_argument("-v", "--verbose", action="count", default=0, help="log the stages (-vv for debug)")
     parser.add_argument("-q", "--quiet", action="store_true", help="no progress bars")
     # the same two options after the command too (mitlplan solve X -q), counted apart and added up in main
@@ -382,7 +439,8 @@ def build_parser() -> argparse.ArgumentParser:
     p.add_argument("wtsfile", help="WTS as YAML or JSON: states, initial, transitions, labels")
     p.add_argument("formula")
     p.add_argument("--horizon", type=int, default=None, help="finite run of at most K transitions")
-    p.add_argument("--json", default=None, metavar="OUT", help="also write the run as JSON")
+    p.add_argument("--json", default=None, metavar="OUT",
+                   help="also write the run as JSON (docs/automata.md, \"Files\"; missing folders are created)")
     p.add_argument("--max-states", type=int, default=2_000_000, help="product states (default 2,000,000)")
     p.add_argument("--timeout", type=float, default=None, help="seconds (default: none)")
     p.add_argument("--method", choices=("auto", "on-the-fly", "dense"), default="auto",
@@ -393,7 +451,8 @@ def build_parser() -> argparse.ArgumentParser:
                             "G_I p, p U_I q, p R_I q, X_I p with propositional p, q)")  # fmt: skip
     p.add_argument("formula")
     p.add_argument("--format", choices=["dot", "tck", "uppaal"], default="dot", help="output format (default: dot)")
-    p.add_argument("-o", "--output", default=None, help="file to write (default: standard output)")
+    p.add_argument("-o", "--output", default=None,
+                   help="file to write (default: standard output; missing folders are created)")
     p.add_argument("--max-locations", type=int, default=None,
                    help="size limit of the construction (default 5,000 locations before merging)")
     p.set_defaults(func=_cmd_tba)
@@ -471,6 +530,9 @@ def main(argv: Sequence[str] | None = None) -> int:
             return func(args)
         except BrokenPipeError:  # output piped into a program that stopped reading (e.g. `| head`)
             return 0
+        except KeyboardInterrupt:  # Ctrl-C: one line, the shell's status for an interrupt (128 + SIGINT)
+            print(f"\nmitlplan {args.command}: interrupted", file=sys.stderr)
+            return 130
         except (MitlplanError, ValueError, OSError) as exc:
             print(f"mitlplan {args.command}: error: {exc}", file=sys.stderr)
             return 2

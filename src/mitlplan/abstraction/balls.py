@@ -1,8 +1,8 @@
 """Ball, disk and segment queries of a cell decomposition: the geometry of ``Post_i`` and of the closed loop's path.
 
-``Post_i`` (Def. indiv_WTS, with the transition law of PAPER-NOTES) is the set of cells meeting an open ball of
-radius ``lam v_max dt`` around ``x_{l_i,G} + dt f_i(x_G)``; the verification crosses straight segments. These
-queries use the grid arithmetic of :class:`~mitlplan.abstraction.decomposition.Decomposition` (a mix-in of it):
+``Post_i`` (Def. indiv_WTS, with the transition law of ``docs/paper-notes.md``, Sec. 6) is the set of cells meeting
+an open ball of radius ``lam v_max dt`` around ``x_{l_i,G} + dt f_i(x_G)``; the verification crosses straight segments.
+These queries use the grid arithmetic of :class:`~mitlplan.abstraction.decomposition.Decomposition` (a mix-in of it):
 candidate boxes from index ranges, exact box distances in numpy, shapely only for the cut pieces.
 """
 

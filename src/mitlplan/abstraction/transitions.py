@@ -1,6 +1,6 @@
 """Per-agent transitions ``Post_i(l_i, l_j)`` of the individual WTS (paper Def. indiv_WTS), lazily.
 
-The transitions are those of the Boskos--Dimarogonas feedback law (PAPER-NOTES, "The transition feedback law";
+The transitions are those of the Boskos--Dimarogonas feedback law (``docs/paper-notes.md``, Sec. 6;
 :mod:`mitlplan.control.feedback`): with ``x_G`` the reference points (``Cell.centre``) of agent ``i``'s cell and of
 its neighbours' cells and ``F = f_i(x_G)``, the agent lands at ``x_{l_i,G} + dt (F + w)`` with ``|w| <= lam v_max``,
 whatever its start point in its cell and wherever its neighbours are in theirs. So

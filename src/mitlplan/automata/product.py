@@ -3,13 +3,13 @@
 Product states are ``(s, q, nu)``: a WTS state, a TBA location and a clock valuation in integer ticks (every
 WTS duration and TBA constant times ``scale``, the lcm of their denominators). Along ``s --d--> s'`` the product
 moves ``(s, q, nu) ~> (s', q', nu')`` when, in this order (the TBA semantics of Sec. timed_automata; the paper's
-Def. buchi_WTS reads the guard on ``nu`` *before* the delay, one step late -- PAPER-NOTES item 4):
+Def. buchi_WTS reads the guard on ``nu`` *before* the delay, one step late -- docs/paper-notes.md, Sec. 7):
 
 1. **delay**: ``nu + d`` satisfies ``Inv(q)`` (time transition);
 2. **guard**: an edge ``(q, g, R, q')`` with ``nu + d |= g``;
 3. **reset**: ``nu'`` is ``nu + d`` with the clocks of ``R`` set to 0;
 4. **invariant**: ``nu' |= Inv(q')``; and the label ``L(s')`` of the state entered satisfies the label
-   constraint of ``q'`` (the paper asks ``L(s') = L(q')``; PAPER-NOTES item 5).
+   constraint of ``q'`` (the paper asks ``L(s') = L(q')``; docs/paper-notes.md, Sec. 8).
 
 The initial states are ``(s0, q0, 0)`` with ``L(s0) |= L(q0)`` and ``0 |= Inv(q0)``; accepting states have
 ``q in F``. Clock values are **capped**: a value above the cap stands for every larger value ("infinity" in

@@ -4,7 +4,7 @@ A TBA is ``A = (Q, Q_init, C, Inv, E, F, AP, L)``: locations, initial locations,
 ``(q, guard, resets, q')``, accepting locations, atomic propositions and, per location, a **label constraint**
 ``L(q)``: a propositional MITL formula over ``AP`` (``true`` for "any label"). The paper labels a location with
 an exact set of propositions and asks ``L_hat(s) = L(q)`` in the product; with that reading its own Fig.
-TBA_example cannot accept ``F[c1,c2] green`` (PAPER-NOTES item 5), so the project uses constraints.
+TBA_example cannot accept ``F[c1,c2] green`` (docs/paper-notes.md, Sec. 8), so the project uses constraints.
 
 Clock constraints (the paper's ``Phi(C)``): ``c ~ k`` with ``~`` in ``< <= == >= >`` and an exact rational
 ``k >= 0``, ``true``, negation, conjunction and (as the paper's own example uses it) disjunction.

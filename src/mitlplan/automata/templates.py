@@ -8,15 +8,16 @@ The paper's automaton for ``F[c1,c2] green`` has locations ``q0`` (start), ``q1`
 
 Read with the paper's product (``L_hat(s) = L(q)``), it is wrong in three ways, fixed here:
 
-1. **Label equality** (PAPER-NOTES item 5). ``q1`` is labelled ``{green}`` and only loops, so an accepting run
+1. **Label equality** (docs/paper-notes.md, Sec. 8). ``q1`` is labelled ``{green}`` and only loops, so an accepting run
    must read exactly ``{green}`` forever after the witness, and ``q0``/``q2`` (labelled ``{}``) forbid green
    before it. With label *constraints* ``q0`` and ``q2`` accept any label (``true``), ``q1`` demands ``green``
    only where it is entered, and a new accepting location ``q3`` (label ``true``) takes over after the
    witness. ``q1`` and ``q3`` form the accepting sink (edges ``q1 -> q1``, ``q1 -> q3``, ``q3 -> q1``,
    ``q3 -> q3``, all ``true``), so an accepting run may pass through ``q1`` again whenever green holds.
-2. **``<`` versus ``<=``** (PAPER-NOTES item 5). Example ex_example_1 writes the sink guard ``c <= c1 || c > c2``,
-   the figure ``c < c1 || c > c2``. The sink edge is the complement of the witness edge ``c1 <= c <= c2``, so
-   the figure is right: with ``c <= c1`` the two edges overlap at ``c = c1``. (``q2`` is a rejecting sink, so
+2. **``<`` versus ``<=``** (docs/paper-notes.md, Sec. 8). Example ex_example_1 writes the sink guard
+   ``c <= c1 || c > c2``, the figure ``c < c1 || c > c2``. The sink edge is the complement of the witness edge
+   ``c1 <= c <= c2``, so the figure is right: with ``c <= c1`` the two edges overlap at ``c = c1``. (``q2`` is a
+   rejecting sink, so
    either guard gives the same language; the complement keeps the automaton complete and unambiguous.)
 3. **A witness at position 0.** Position 0 is read in an initial location with ``c = 0``, before any guard;
    for ``c1 = 0`` a green first position satisfies the formula, so ``q1`` is then also initial.

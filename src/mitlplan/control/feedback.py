@@ -1,7 +1,7 @@
 """The feedback law realising one transition of the abstraction (paper Sec. synthesis, step 5).
 
-Boskos--Dimarogonas law (PAPER-NOTES, "The transition feedback law"; the comparison with arXiv 1506.05297 is in
-``docs/paper-notes.md``). For agent ``i`` in cell ``l_i`` with neighbours in cells ``l_j``, reference points ``x_G``
+Boskos--Dimarogonas law (``docs/paper-notes.md``, Sec. 6, with what is and is not compared with arXiv 1506.05297
+there). For agent ``i`` in cell ``l_i`` with neighbours in cells ``l_j``, reference points ``x_G``
 (the cells' ``centre``), ``F = f_i(x_{l_i,G}, x_{l_j,G})`` and start point ``x_i0`` at the beginning of the step:
 
     ``v_i(t) = F - f_i(x_i(t), x_j(t)) + (x_{l_i,G} - x_i0) / dt + w_i``,   ``|w_i| <= lam v_max``.

@@ -1,16 +1,16 @@
 """Boundedness (Theorem 1), the abstraction constants (C1)-(C3) and the admissible ``d_max`` / ``delta t``.
 
-Paper Sec. Boundedness Analysis and Sec. Abstraction, eqs. (dmax) and (deltat), with the corrections of
-PAPER-NOTES (derivations in ``docs/paper-notes.md``):
+Paper Sec. Boundedness Analysis and Sec. Abstraction, eqs. (dmax) and (deltat), with the corrections
+derived in ``docs/paper-notes.md`` (section numbers below):
 
 * (C1) ``M = max_i sqrt(N_i) R`` -- the exact supremum of ``|f_i|`` on ``{||x~|| <= R}``; the paper's ``M = R`` is not a
-  bound (item 2).
+  bound (Sec. 2).
 * (C2) ``L_1 = max_i sqrt(N_i)``, (C3) ``L_2 = max_i N_i`` (as in the paper).
 * ``L``: ``lipschitz="derived"`` (default) uses ``max_i (3 L_2 + 3 L_1 sqrt(N_i))`` (= ``6 max_i N_i`` here), proved in
   the docs for the feedback law of :mod:`mitlplan.control.feedback`; ``lipschitz="paper"`` uses the paper's
-  ``max_i (3 L_2 + 4 L_1 sqrt(N_i))`` (item 6), which is larger and hence also sufficient.
+  ``max_i (3 L_2 + 4 L_1 sqrt(N_i))`` (Sec. 4), which is larger and hence also sufficient.
 * The boundedness radius: ``bound="theorem1"`` needs ``R > K_2 v_max``; ``bound="edge_laplacian"`` needs
-  ``R >= ||D^T|| sqrt(N) v_max / lambda_2`` (item 8, 4x smaller for the paper's example).
+  ``R >= ||D^T|| sqrt(N) v_max / lambda_2`` (Sec. 5, 4x smaller for the paper's example).
 * ``d_max in (0, (1-lam)^2 v_max^2 / (4 M L)]`` and ``delta t`` between the roots of
   ``M L dt^2 - (1-lam) v_max dt + d_max = 0``, i.e. ``d_max/dt + M L dt <= (1-lam) v_max``.
 """

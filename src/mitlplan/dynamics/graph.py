@@ -1,7 +1,7 @@
 """Communication graphs: validation, Laplacian, incidence matrix and spectrum (paper Sec. Preliminaries).
 
 The paper writes ``L(G) = D(G) D(G)^T`` with ``D(G)`` the ``N x |E|`` incidence matrix (Theorem 1 calls it the
-"adjacency" matrix, a typo: PAPER-NOTES item 7), ``x~ = D(G)^T x`` (eq. xtilde), and orders the Laplacian
+"adjacency" matrix, a typo: docs/paper-notes.md, Sec. 9), ``x~ = D(G)^T x`` (eq. xtilde), and orders the Laplacian
 eigenvalues ``0 = lambda_1 <= lambda_2 <= ... <= lambda_N = lambda_max``; ``lambda_2 > 0`` iff the graph is connected.
 The column of ``D`` for edge ``(i, j)`` (as given, ``i`` first) has ``+1`` in row ``i`` and ``-1`` in row ``j``.
 """

@@ -323,6 +323,10 @@ def _format_errors(exc: ValidationError, source: str, data: dict | None = None) 
         msg = err["msg"].removeprefix("Value error, ")
         if err["type"] == "extra_forbidden":
             msg = "unknown key (not part of the scenario format; see docs/scenarios.md)"
+        elif err["type"] not in ("missing", "value_error", "scenario") and "input" in err and "got " not in msg:
+            # pydantic's own messages: name the value, as the scenario's own checks do
+            shown = repr(err["input"])
+            msg += f", got {shown if len(shown) <= 80 else shown[:77] + '...'}"
         lines.append(f"  {path}: {msg}")
     if isinstance(data, dict) and {"states", "transitions"} <= data.keys() and "workspace" not in data:
         lines.append("  (this looks like a weighted transition system, which `mitlplan plan FILE FORMULA` plans; a "

@@ -6,6 +6,7 @@ what was expected; bad intervals (lower > upper, negative or empty) are reported
 
 from __future__ import annotations
 
+import re
 import sys
 from functools import lru_cache
 from importlib import resources
@@ -136,6 +137,46 @@ _TOO_DEEP = f"formula nested too deeply for Python's recursion limit ({sys.getre
 MAX_DEPTH = 300  # most operators nested in one formula: the semantics, the automata and printing recurse on it
 
 
+_OPERATOR_LETTERS = re.compile(r"(?:WX|[FGXUR])+")  # the operators spelled with capital letters
+_WORD = re.compile(r"[A-Za-z_][A-Za-z0-9_]*")
+
+
+def _capital_word(text: str, position: int) -> str:
+    """A note for a parse error at ``position`` inside a word that begins with a capital letter (``Red``): atoms
+    begin with a lowercase letter or ``_``, and the capitals F, G, X, WX, U, R are operators. '' otherwise."""
+    start = position
+    while start > 0 and (text[start - 1].isalnum() or text[start - 1] == "_"):
+        start -= 1
+    word = _WORD.match(text, start)
+    if word is None or not word.group()[0].isupper() or _OPERATOR_LETTERS.fullmatch(word.group()):
+        return ""
+    return (f" ({word.group()!r} is not an atom: atoms begin with a lowercase letter or '_', and F, G, X, WX, U, R "
+            f"are operators; did you mean {word.group()[0].lower() + word.group()[1:]!r}?)")  # fmt: skip
+
+
+def glued_operator_hint(atom: str, names) -> str:
+    """A note for an unknown ``atom`` that a word beginning with capitals was read as (``Green`` is the operator
+    ``G`` and the atom ``reen``), when one of ``names`` is that word in lowercase; '' otherwise.
+
+    Examples
+    --------
+    >>> print(glued_operator_hint("reen", ["green", "red"]))  # doctest: +NORMALIZE_WHITESPACE
+     ('Green' reads as the operator G and the atom 'reen': atoms begin with a lowercase letter or '_'; did you mean
+     'green'?)
+    >>> glued_operator_hint("blue", ["green"])
+    ''
+    """
+    for name in sorted(n for n in names if isinstance(n, str)):
+        prefix = name[: len(name) - len(atom)]
+        if len(name) > len(atom) and name.endswith(atom) and _OPERATOR_LETTERS.fullmatch(prefix.upper()):
+            ops = " ".join(re.findall(r"WX|[FGXUR]", prefix.upper()))
+            word = prefix.upper() + atom
+            operators = "operators" if " " in ops else "operator"
+            return (f" ({word!r} reads as the {operators} {ops} and the atom {atom!r}: atoms begin with a lowercase "
+                    f"letter or '_'; did you mean {name!r}?)")  # fmt: skip
+    return ""
+
+
 def nesting_depth(phi: ast.Formula) -> int:
     """The number of operators on the longest path from ``phi`` down to an atom or constant (which count 0),
     computed without recursion.
@@ -212,7 +253,8 @@ def parse_mitl(text: str) -> ast.Formula:
     except UnexpectedCharacters as exc:
         char = text[exc.pos_in_stream] if exc.pos_in_stream < len(text) else ""
         raise MITLSyntaxError(
-            f"unexpected character {char!r}{_expected_text(exc.allowed or ())}", text=text, position=exc.pos_in_stream
+            f"unexpected character {char!r}{_expected_text(exc.allowed or ())}{_capital_word(text, exc.pos_in_stream)}",
+            text=text, position=exc.pos_in_stream,
         ) from None
     except UnexpectedEOF as exc:
         raise MITLSyntaxError(
@@ -225,7 +267,8 @@ def parse_mitl(text: str) -> ast.Formula:
             pos = len(text)
         else:
             what = f"unexpected {str(exc.token)!r}"
-        raise MITLSyntaxError(f"{what}{_expected_text(exc.expected)}", text=text, position=pos) from None
+        hint = _capital_word(text, pos) if exc.token.type != "$END" else ""
+        raise MITLSyntaxError(f"{what}{_expected_text(exc.expected)}{hint}", text=text, position=pos) from None
     except UnexpectedInput as exc:  # pragma: no cover - other lark errors
         raise MITLSyntaxError(str(exc), text=text, position=getattr(exc, "pos_in_stream", 0) or 0) from None
     depth = nesting_depth(phi)

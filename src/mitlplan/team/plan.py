@@ -29,6 +29,7 @@ from ..dynamics.coupled import CoupledSystem, check_system
 from ..errors import ScenarioError, SearchBudgetExceeded
 from ..exact import format_fraction, to_fraction, whole_number
 from ..logic import ast
+from ..logic.parser import glued_operator_hint
 from ..logic.semantics import holds
 from ..logic.words import TimedWord
 from ..wts.budget import check_budget
@@ -211,11 +212,12 @@ class Problem:
             if unknown:
                 raise ScenarioError(
                     f"agents.{a.name}.formula uses {unknown}, which are not among its services "
-                    f"{sorted(a.services)}"
+                    f"{sorted(a.services)}{glued_operator_hint(unknown[0], a.services)}"
                 )
             nowhere = sorted(ast.atoms(a.formula) - offered)
             if nowhere:
-                raise ScenarioError(f"agents.{a.name}.formula uses {nowhere}, which no region of the workspace offers")
+                raise ScenarioError(f"agents.{a.name}.formula uses {nowhere}, which no region of the workspace offers"
+                                    f"{glued_operator_hint(nowhere[0], offered)}")  # fmt: skip
             if self.decomposition.find_cell(a.start) is None:
                 raise ScenarioError(f"agents.{a.name}.start {list(a.start)} is outside the workspace")
             h = ast.horizon(a.formula)

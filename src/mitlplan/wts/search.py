@@ -34,6 +34,7 @@ from ..automata.alternating import FormulaAutomaton
 from ..errors import SearchBudgetExceeded, TimeValueError, WTSError, warn_user
 from ..exact import common_denominator, format_fraction, to_fraction
 from ..logic import ast
+from ..logic.parser import glued_operator_hint
 from ..logic.semantics import holds
 from ..logic.simplify import evaluate_propositional
 from ..logic.words import TimedWord
@@ -811,4 +812,5 @@ def find_accepting_run(
 def _warn_unused_atoms(wts: WTS, phi: ast.Formula) -> None:
     missing = sorted(ast.atoms(phi) - wts.atoms())
     if missing:
-        warn_user(f"atoms {missing} of the formula label no state of the WTS (they are always false)")
+        warn_user(f"atoms {missing} of the formula label no state of the WTS (they are always false)"
+                  f"{glued_operator_hint(missing[0], wts.atoms())}")  # fmt: skip

@@ -2,7 +2,7 @@
 
 A WTS is ``(S, S_0, Act, ->, d, AP, L)``; a timed run ``(r(0), tau(0)) (r(1), tau(1)) ...`` has ``r(0) in S_0``,
 ``tau(0) = 0`` and ``tau(j+1) = tau(j) + d(r(j), r(j+1))`` for all ``j >= 0`` (the paper writes ``j >= 1``, a typo:
-PAPER-NOTES item 7). Its timed word is ``(L(r(0)), tau(0)) (L(r(1)), tau(1)) ...``.
+docs/paper-notes.md, Sec. 9). Its timed word is ``(L(r(0)), tau(0)) (L(r(1)), tau(1)) ...``.
 """
 
 from __future__ import annotations
