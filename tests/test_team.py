@@ -1206,3 +1206,23 @@ def test_an_exhausted_budget_keeps_the_attempts_made_before_it():
     assert "max_states=5000" in plan.stats["attempts"][-1]["stopped"]
     assert {"abstraction", "reachable cells", "prioritized", "centralized"} <= set(plan.stats["stage_seconds"])
     assert plan.stats["product_states"] > 5_000
+
+
+def test_a_plan_writes_the_files_of_solve_from_python(tmp_path):
+    """``TeamPlan.write`` puts plan.json and trajectories.csv into a folder, as ``mitlplan solve --out`` does, and a
+    second write removes only what the first wrote and it does not write again."""
+    from mitlplan.io.scenario import builtin_example, load_scenario
+    from mitlplan.team.plan import synthesize
+
+    scenario = load_scenario(builtin_example("paper_acc2017"))
+    plan = synthesize(scenario.problem(), **scenario.synthesis_options())
+    (tmp_path / "notes.txt").write_text("mine", encoding="utf-8")
+    paths = plan.write(tmp_path, figures=False)
+    assert [p.name for p in paths] == ["plan.json", "trajectories.csv"]
+    assert json.loads((tmp_path / "plan.json").read_text(encoding="utf-8")) == json.loads(json.dumps(plan.to_json()))
+    assert (tmp_path / "trajectories.csv").read_bytes() == plan.trajectories_csv().encode("utf-8")
+    (tmp_path / ".mitlplan-outputs.json").write_text('{"files": ["plan.json", "old.png"]}', encoding="utf-8")
+    (tmp_path / "old.png").write_bytes(b"x")
+    plan.write(tmp_path, figures=False)
+    assert sorted(p.name for p in tmp_path.iterdir()) == [".mitlplan-outputs.json", "notes.txt", "plan.json",
+                                                          "trajectories.csv"]

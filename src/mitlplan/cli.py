@@ -204,59 +204,13 @@ def _write_file(option: str, out: str, write) -> None:
 
 
 def _write_outputs(plan, out: str, *, figures: bool, title: str | None = None) -> list[str]:
-    from .io.results import write_json_atomic, write_text_atomic
+    """:func:`mitlplan.io.outputs.write_outputs` into ``--out``, its error naming the option."""
+    from .io.outputs import write_outputs
 
-    folder = Path(out)
-    written: list[str] = []
     try:
-        written.append(str(write_json_atomic(folder / "plan.json", plan.to_json())))
-        if plan.simulation is not None:
-            written.append(str(write_text_atomic(folder / "trajectories.csv", plan.trajectories_csv())))
-        if figures:
-            from .viz.report import write_figures
-
-            figures_written: list = []  # filled as they are written, so that a failure still knows them
-            try:
-                write_figures(plan, folder, title=title, written=figures_written)
-            finally:
-                written += [str(p) for p in figures_written]
-        _remove_stale_outputs(folder, {Path(p).name for p in written})
-    except OSError as exc:  # the folder keeps only this run's files, and their record (best effort)
-        try:
-            _remove_stale_outputs(folder, {Path(p).name for p in written})
-        except OSError:
-            pass
-        where = exc.filename or out
-        names = [Path(p).name for p in written]
-        if len(names) > 4:
-            names = names[:3] + [f"{len(names) - 3} more (the folder's {_MANIFEST} lists them)"]
-        done = f"; written before it: {', '.join(names)}" if names else ""
-        raise MitlplanError(f"--out {out}: cannot write {where} ({exc.strerror or exc}){done}") from None
-    return written
-
-
-_MANIFEST = ".mitlplan-outputs.json"  # the files the last solve or demo wrote into its folder
-
-
-def _remove_stale_outputs(folder: Path, written: set[str]) -> None:
-    """Remove the files the previous ``solve`` into ``folder`` wrote and this one did not (no stale trajectories or
-    figures beside a new plan.json), then record this run's files. Only files listed in the folder's manifest,
-    written by mitlplan itself, are ever removed."""
-    import json
-
-    from .io.results import write_json_atomic
-
-    manifest = folder / _MANIFEST
-    try:
-        before = set(json.loads(manifest.read_text(encoding="utf-8")).get("files", []))
-    except (OSError, ValueError, AttributeError):
-        before = set()
-    for name in sorted(before - written):
-        path = folder / name
-        if Path(name).name == name and path.is_file():  # a plain file name, never a path out of the folder
-            path.unlink()
-            log.info("removed %s (left by an earlier run)", path)
-    write_json_atomic(manifest, {"files": sorted(written)})
+        return [str(p) for p in write_outputs(plan, out, figures=figures, title=title)]
+    except MitlplanError as exc:
+        raise MitlplanError(f"--out {exc}") from None
 
 
 def _solve(scenario, args) -> int:

@@ -172,6 +172,32 @@ class TeamPlan:
 
         return plots.plot_team_plan(self, kind=kind, **kwargs)
 
+    def write(self, folder, *, figures: bool = True, title: str | None = None) -> list:
+        """Write ``plan.json``, ``trajectories.csv`` and (``figures``) the figures into ``folder``, as ``mitlplan
+        solve --out`` does (see :func:`mitlplan.io.outputs.write_outputs`).
+
+        Parameters
+        ----------
+        folder : str or Path
+            The output folder (created if missing).
+        figures : bool, optional
+            Also the figures, the animation and ``report.html`` (default True).
+        title : str, optional
+            The scenario's name for the report.
+
+        Returns
+        -------
+        list of Path
+            The files written.
+
+        Examples
+        --------
+        >>> paths = plan.write("out", figures=False)  # doctest: +SKIP
+        """
+        from ..io.outputs import write_outputs
+
+        return write_outputs(self, folder, figures=figures, title=title)
+
     def to_json(self) -> dict:
         """The stable ``plan.json`` format (exact numbers as strings where exactness matters).
 
@@ -319,12 +345,13 @@ class TeamPlan:
                          f" (the transition law needs {law:.3f} v_max)"))  # fmt: skip
         st = self.stats
         replans = (st or {}).get("replans")
+        lines += _transitions_notes(self)
         if replans:
             first = "; ".join((st or {}).get("first_plan_failures", [])[:2])
             outcome = "verified" if self.verified else "none verified"
+            flow = bool((st or {}).get("transitions_fallback"))
             lines.append(f"re-planned {len(replans)} time(s) without the transitions that failed step 5 ({outcome})"
-                         + (f"; the first plan: {first}" if first else ""))  # fmt: skip
-        lines += _transitions_notes(self)
+                         + (f"; the first plan{' with transitions flow' if flow else ''}: {first}" if first else ""))
         if st:
             lines.append(f"product states {st.get('product_states')}, {st.get('seconds')} s search, "
                          f"dt {format_fraction(p.dt)}, lam {p.lam}, {p.decomposition.n_cells} cells")  # fmt: skip
@@ -337,8 +364,10 @@ def _transitions_notes(plan: TeamPlan) -> list[str]:
     fallback = st.get("transitions_fallback")
     if fallback:
         over = ", ".join(f"{name} {value}" for name, value in fallback["overshooting"].items())
+        failed = "; ".join(fallback.get("first_plan_failures", [])[:1])
         return [f"transitions: flow, after the plan with the paper's transitions failed step 5 (their ball centres "
-                f"overshoot where N_i dt > 1: {over}; docs/paper-notes.md 6b)"]  # fmt: skip
+                f"overshoot where N_i dt > 1: {over}; docs/paper-notes.md 6b)"
+                + (f"; that plan: {failed}" if failed else "")]  # fmt: skip
     over = overshooting_agents(plan.problem)
     if plan.status != "solved" or plan.verified or not over:
         return []
