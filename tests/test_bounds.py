@@ -1,6 +1,8 @@
 """Theorem 1, (C1)-(C3), the dmax / dt formulas and the parameter check."""
 
 import math
+import re
+from fractions import Fraction
 
 import numpy as np
 import pytest
@@ -148,3 +150,44 @@ def test_c1_is_part_of_the_radius_check():
     dmax, dt = b.suggest()
     assert b.certifies(dmax, dt) and check_parameters(s, R=10.5, lam=0.2, dmax=dmax, dt=dt, bound="edge_laplacian").ok
     assert "(equal: the bound is strict)" in str(check_parameters(s, R=10, lam=0.2))
+
+
+def test_the_advice_for_the_edge_laplacian_bound_includes_c1():
+    """Two agents: the edge-Laplacian radius is 10 but (C1) needs R > 10, and the Theorem 1 message says so."""
+    two = CoupledSystem(2, [(0, 1)], v_max=10)
+    with pytest.raises(ParameterError, match=r"or use bound='edge_laplacian', which needs R > 10\)"):
+        abstraction_bounds(two, 10, 0)
+    with pytest.raises(ParameterError, match=r"\(C1\) needs M = sqrt\(max N_i\) R > v_max = 10, so R > 10"):
+        abstraction_bounds(two, 10, 0, bound="edge_laplacian")
+    assert abstraction_bounds(two, 10.001, 0, bound="edge_laplacian").M > 10
+
+
+def test_dt_interval_at_a_double_root_is_ordered():
+    b = abstraction_bounds(CoupledSystem(3, [(0, 1), (1, 2)], v_max=10), 30, 0.2, bound="edge_laplacian")
+    lo, hi = b.dt_interval(b.dmax_max)
+    assert lo <= hi and hi - lo < 1e-15
+
+
+def test_a_time_step_alone_at_the_limit_is_not_certified():
+    """``M L dt = (1-lam) v_max`` leaves no ``dmax > 0``: the check without dmax is strict."""
+    report = check_parameters(CoupledSystem(2, [(0, 1)], v_max=1), R=2, lam=0, dt=Fraction(1, 12),
+                              bound="edge_laplacian")  # fmt: skip
+    step = next(c for c in report.conditions if c.name == "time step")
+    assert not step.ok and "so no dmax > 0 is admissible" in step.detail
+    report = check_parameters(CoupledSystem(2, [(0, 1)], v_max=1), R=2, lam=0, dt=Fraction(1, 13),
+                              bound="edge_laplacian")  # fmt: skip
+    assert next(c for c in report.conditions if c.name == "time step").ok
+
+
+@pytest.mark.parametrize("digits", [0, -1, 1.5, "x", True])
+def test_suggest_names_bad_digits(digits):
+    b = abstraction_bounds(CoupledSystem(3, [(0, 1), (1, 2)], v_max=10), 30, 0, bound="edge_laplacian")
+    with pytest.raises(ParameterError, match=rf"digits must be a whole number >= 1, got {re.escape(repr(digits))}"):
+        b.suggest(digits=digits)
+
+
+def test_certifies_names_a_negative_diameter():
+    b = abstraction_bounds(CoupledSystem(3, [(0, 1), (1, 2)], v_max=10), 30, 0, bound="edge_laplacian")
+    assert b.certifies(0.01, 0) is False
+    with pytest.raises(ParameterError, match=r"dmax must be >= 0, got -0.01"):
+        b.certifies(-0.01, 0.01)

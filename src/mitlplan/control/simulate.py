@@ -55,7 +55,9 @@ class SimulationResult:
     landed : numpy.ndarray
         Whether each agent is in its planned cell at each ``k dt``.
     crossed : tuple
-        Per step, per agent, the cells crossed.
+        Per step, per agent, the cells whose closure the straight path of the step meets, in order
+        (:meth:`~mitlplan.abstraction.decomposition.Decomposition.cells_on_segment`): a cell the path only touches,
+        at a corner or along a side, counts too, so this is a superset of the cells the path enters.
     input_ratio : numpy.ndarray
         ``max |v_i| / v_max`` per step and agent.
     laws : tuple

@@ -18,6 +18,7 @@ derived in ``docs/paper-notes.md`` (section numbers below):
 from __future__ import annotations
 
 import math
+import numbers
 from dataclasses import dataclass
 from fractions import Fraction
 
@@ -145,6 +146,13 @@ def lipschitz_constants(system: CoupledSystem, *, lipschitz: str = "derived") ->
     return L1, L2, L
 
 
+def _edge_radius_text(system: CoupledSystem) -> str:
+    """What ``bound="edge_laplacian"`` needs of ``R``, (C1)'s ``sqrt(max N_i) R > v_max`` included."""
+    edge = min_radius(system, bound="edge_laplacian")
+    c1 = system.v_max / math.sqrt(max(system.degree(i) for i in range(system.n_agents)))
+    return f"R > {c1:.6g}" if edge <= c1 * (1 + 1e-12) else f"R >= {edge:.6g}"
+
+
 def _dt_roots(a: float, b: float, dmax: float) -> tuple[float, float]:
     """Roots of ``a dt^2 - b dt + dmax`` (``a = M L``, ``b = (1-lam) v_max``); the discriminant is clamped at 0."""
     disc = b * b - 4 * a * dmax
@@ -153,7 +161,7 @@ def _dt_roots(a: float, b: float, dmax: float) -> tuple[float, float]:
     root = math.sqrt(disc)
     hi = (b + root) / (2 * a)
     lo = 2 * dmax / (b + root)  # the same root as (b - root)/(2a), without cancellation
-    return lo, hi
+    return min(lo, hi), hi  # at a double root the two formulas can differ by one rounding
 
 
 @dataclass(frozen=True)
@@ -293,6 +301,8 @@ class AbstractionBounds:
         (True, False)
         """
         d = _read_number(dmax, "dmax")
+        if d < 0:
+            raise ParameterError(f"dmax must be >= 0, got {dmax!r}")
         h = float(to_fraction(dt, what="dt"))
         return 0 < d and 0 < h and d / h + self.M * self.L * h <= (1 - self.lam) * self.v_max * (1 + 1e-12)
 
@@ -317,7 +327,7 @@ class AbstractionBounds:
         Raises
         ------
         ParameterError
-            If ``dmax_fraction`` is outside ``(0, 1]``.
+            If ``dmax_fraction`` is outside ``(0, 1]`` or ``digits`` is not a whole number >= 1.
 
         Examples
         --------
@@ -329,10 +339,12 @@ class AbstractionBounds:
         """
         if not 0 < dmax_fraction <= 1:
             raise ParameterError(f"dmax_fraction must be in (0, 1], got {dmax_fraction!r}")
+        if isinstance(digits, bool) or not isinstance(digits, numbers.Integral) or digits < 1:
+            raise ParameterError(f"digits must be a whole number >= 1, got {digits!r}")
         dmax = self.dmax_max * dmax_fraction
         lo, hi = self.dt_interval(dmax)
         mid = (lo + hi) / 2
-        for k in range(max(1, digits), 17):
+        for k in range(int(digits), 17):
             exp = math.floor(math.log10(mid)) - k + 1
             dt = Fraction(round(mid / 10.0**exp)) * Fraction(10) ** exp
             if lo <= float(dt) <= hi and dt > 0:
@@ -405,8 +417,7 @@ def abstraction_bounds(system: CoupledSystem, R: object, lam: object, *, bound: 
     if bound == "theorem1" and r <= r_min * (1 + 1e-12):
         raise ParameterError(
             f"R = {r:.6g} is too small: Theorem 1 needs R > K2 v_max = {system.K2:.6g} * {system.v_max:g} = "
-            f"{r_min:.6g} (or use bound='edge_laplacian', which needs R >= "
-            f"{min_radius(system, bound='edge_laplacian'):.6g})"
+            f"{r_min:.6g} (or use bound='edge_laplacian', which needs {_edge_radius_text(system)})"
         )
     if bound == "edge_laplacian" and r < r_min * (1 - 1e-12):
         raise ParameterError(
@@ -642,10 +653,12 @@ def check_parameters(system: CoupledSystem, *, R: object, lam: object, dmax: obj
         hf = float(h)
         lhs = (d or 0.0) / hf + b.M * b.L * hf
         rhs = (1 - lam_f) * v
-        ok_t = lhs <= rhs * (1 + 1e-12) and (d is None or interval is not None)
+        # without dmax: some dmax > 0 must be admissible with dt, so M L dt < (1-lam) v_max strictly
+        ok_t = (lhs < rhs) if d is None else (lhs <= rhs * (1 + 1e-12) and interval is not None)
         if d is None:
-            det = (f"M L dt = {b.M * b.L * hf:.6g} {'<=' if ok_t else '>'} (1-lam) v_max = {rhs:.6g} even for dmax -> 0"
-                   f" (M L dt^2 = {b.M * b.L * hf * hf:.6g} vs (1-lam) v_max dt = {rhs * hf:.6g})")
+            det = (f"M L dt = {b.M * b.L * hf:.6g} {'<' if ok_t else '>='} (1-lam) v_max = {rhs:.6g}, so "
+                   f"{'some' if ok_t else 'no'} dmax > 0 is admissible (M L dt^2 = {b.M * b.L * hf * hf:.6g} vs "
+                   f"(1-lam) v_max dt = {rhs * hf:.6g})")
         else:
             det = f"dmax/dt + M L dt = {lhs:.6g} {'<=' if ok_t else '>'} (1-lam) v_max = {rhs:.6g}"
             if interval is not None:

@@ -464,7 +464,8 @@ class CoupledSystem:
         Returns
         -------
         float
-            The smallest admissible ``R`` (exclusive for Theorem 1).
+            The smallest ``R`` the boundedness bound admits (exclusive for Theorem 1); (C1) also needs
+            ``sqrt(max N_i) R > v_max`` (:func:`~mitlplan.dynamics.bounds.abstraction_bounds` checks both).
 
         Raises
         ------
