@@ -170,29 +170,27 @@ def run_to_json(result) -> dict:
 PAPER_REPORTED_STEPS = {"a1": 6, "a2": 6, "a3": 5}  # Sec. simulation_results: 6 dt, 6 dt, 5 dt
 
 
-def _check_out_folder(out: str | None) -> None:
-    """``--out`` must name a folder (existing or not), checked before any work is done."""
+def _check_out_path(option: str, out: str | None, *, folder: bool) -> None:
+    """``--out`` must name a folder, ``--json`` and ``--output`` a file (existing or not), whose missing folders can
+    be created: checked before any work is done."""
     if not out:
         return
     path = Path(out)
-    if path.exists() and not path.is_dir():
-        raise MitlplanError(f"--out {out}: is a file; give a folder (it is created if missing)")
+    if folder and path.exists() and not path.is_dir():
+        raise MitlplanError(f"{option} {out}: is a file; give a folder (it is created if missing)")
+    if not folder and path.is_dir():
+        raise MitlplanError(f"{option} {out}: is a folder; give a file name")
     parent = next((p for p in path.absolute().parents if p.exists()), None)
     if not path.exists() and parent is not None and not parent.is_dir():
-        raise MitlplanError(f"--out {out}: {parent} is a file, so the folder cannot be created")
+        raise MitlplanError(f"{option} {out}: {parent} is a file, so the folder cannot be created")
+
+
+def _check_out_folder(out: str | None) -> None:
+    _check_out_path("--out", out, folder=True)
 
 
 def _check_out_file(option: str, out: str | None) -> None:
-    """A file option (``--json``, ``--output``) must name a file whose missing folders can be created, checked before
-    any work is done."""
-    if not out:
-        return
-    path = Path(out)
-    if path.is_dir():
-        raise MitlplanError(f"{option} {out}: is a folder; give a file name")
-    parent = next((p for p in path.absolute().parents if p.exists()), None)
-    if parent is not None and not parent.is_dir():
-        raise MitlplanError(f"{option} {out}: {parent} is a file, so the folder cannot be created")
+    _check_out_path(option, out, folder=False)
 
 
 def _write_file(option: str, out: str, write) -> None:
