@@ -377,3 +377,14 @@ def test_three_pairs_read_as_a_polygon_say_how_to_write_a_box():
         decompose([(0, 2), (0, 1), (0, 1)], cell_size=1)
     with pytest.raises(GeometryError, match=r"not a valid polygon: Self-intersection\[1 1\]$"):  # a bowtie: no hint
         decompose([(0, 0), (2, 2), (2, 0), (0, 2)], cell_size=1)
+
+
+@pytest.mark.parametrize("band, first, second", [
+    ([(0, 1), (0.25, 0.75)], (0.5, 0.1), (0.5, 0.9)),  # across the box: the lower piece first
+    ([(0.25, 0.75), (0, 1)], (0.1, 0.5), (0.9, 0.5)),  # up the box: both as low, the left piece first
+])
+def test_a_part_in_pieces_is_one_cell_per_piece_lowest_then_leftmost_first(band, first, second):
+    dec = decompose([(0, 2), (0, 1)], [Region(band, {"b"})], cell_size=1)
+    assert dec.n_cells == 4
+    assert [sorted(c.labels) for c in dec.cells] == [["b"], [], [], []]
+    assert (dec.cell_at(first), dec.cell_at(second), dec.cell_at((1.5, 0.5))) == (1, 2, 3)

@@ -354,6 +354,12 @@ def _region_name(regions: tuple[Region, ...], k: int) -> str:
     return repr(regions[k].name) if regions[k].name else f"regions[{k}]"
 
 
+def _connected_pieces(geom) -> list[Polygon]:
+    """The connected polygons of one label set's part of a box, each a cell: ordered by their lowest point, then
+    their leftmost (then their top, right side and area), whatever order the geometry engine returns them in."""
+    return sorted(_polygons(geom), key=lambda p: (p.bounds[1], p.bounds[0], p.bounds[3], p.bounds[2], p.area))
+
+
 def _build_2d(ws: Polygon, regions: tuple[Region, ...], lo: np.ndarray, n: np.ndarray, h: np.ndarray,
               progress=None):
     label_sets, members = _label_groups(regions)
@@ -431,8 +437,8 @@ def _build_2d(ws: Polygon, regions: tuple[Region, ...], lo: np.ndarray, n: np.nd
         for g in gs:
             part = base.intersection(groups[g])
             rest = rest.difference(groups[g])
-            found.extend((g, p) for p in _polygons(part) if p.area > area_tol)
-        found.extend((0, p) for p in _polygons(rest) if p.area > area_tol)
+            found.extend((g, p) for p in _connected_pieces(part) if p.area > area_tol)
+        found.extend((0, p) for p in _connected_pieces(rest) if p.area > area_tol)
         if not found:
             box_count[f] = 0
             continue
