@@ -22,7 +22,7 @@ def test_paper_example_violates_with_numbers():
     text = str(rep)
     assert "120" in text and "NOT certified" in text
     assert rep.R_min == pytest.approx(120)
-    # with the paper's own constants M = 20, L = 14: dmax <= 0.089, dt <= 0.036 (PAPER-NOTES item 3)
+    # with the paper's own constants M = 20, L = 14: dmax <= 0.089, dt <= 0.036 (docs/paper-notes.md, Sec. 3)
     assert 100 / (4 * 20 * 14) == pytest.approx(0.0893, abs=1e-4)
     # our constants at the paper's R: M = sqrt(2) R, L = 12
     assert rep.M == pytest.approx(10 * math.sqrt(2))
@@ -168,15 +168,21 @@ def test_dt_interval_at_a_double_root_is_ordered():
     assert lo <= hi and hi - lo < 1e-15
 
 
-def test_a_time_step_alone_at_the_limit_is_not_certified():
-    """``M L dt = (1-lam) v_max`` leaves no ``dmax > 0``: the check without dmax is strict."""
-    report = check_parameters(CoupledSystem(2, [(0, 1)], v_max=1), R=2, lam=0, dt=Fraction(1, 12),
-                              bound="edge_laplacian")  # fmt: skip
-    step = next(c for c in report.conditions if c.name == "time step")
-    assert not step.ok and "so no dmax > 0 is admissible" in step.detail
-    report = check_parameters(CoupledSystem(2, [(0, 1)], v_max=1), R=2, lam=0, dt=Fraction(1, 13),
-                              bound="edge_laplacian")  # fmt: skip
-    assert next(c for c in report.conditions if c.name == "time step").ok
+def test_a_time_step_alone_is_certified_exactly_when_some_diameter_is():
+    """Without dmax, the time step passes when some ``dmax > 0`` passes ``certifies(dmax, dt)``, and the detail gives
+    the largest: at ``M L dt = (1-lam) v_max`` only diameters within the checks' tolerance are left."""
+    system = CoupledSystem(2, [(0, 1)], v_max=1)
+    b = abstraction_bounds(system, 2, 0, bound="edge_laplacian")
+    beyond = Fraction(1, 12) * (1 + Fraction(1, 10**9))
+    for dt, ok in ((Fraction(1, 13), True), (Fraction(1, 12), True), (beyond, False)):
+        report = check_parameters(system, R=2, lam=0, dt=dt, bound="edge_laplacian")
+        step = next(c for c in report.conditions if c.name == "time step")
+        assert step.ok is ok
+        if ok:
+            largest = float(re.search(r"dmax up to ([0-9.e+-]+) is admissible", step.detail).group(1))
+            assert b.certifies(largest * (1 - 1e-6), dt) and not b.certifies(largest * 1.01, dt)
+        else:
+            assert "no dmax > 0 is admissible" in step.detail and not b.certifies(1e-30, dt)
 
 
 @pytest.mark.parametrize("digits", [0, -1, 1.5, "x", True])

@@ -143,3 +143,10 @@ def test_version(capsys):
     with pytest.raises(SystemExit) as info:
         main(["--version"])
     assert info.value.code == 0 and capsys.readouterr().out.strip() == f"mitlplan {__version__}"
+
+
+def test_a_long_bad_formula_keeps_its_syntax_error(tmp_path, capsys):
+    """A formula longer than a file name may be is not taken for a swapped file argument."""
+    assert main(["check", "a & " * 80 + "(", _write(tmp_path, R1)]) == 2
+    err = capsys.readouterr().err
+    assert "unexpected end of formula" in err and "Errno" not in err

@@ -104,3 +104,20 @@ def test_an_operator_at_a_wrong_place_gets_no_capital_word_note():
     with pytest.raises(MITLSyntaxError) as info:
         parse_mitl("a F b")
     assert "is not an atom" not in str(info.value)
+
+
+@pytest.mark.parametrize("text, names, note", [
+    ("F Green", ["green"], "'Green' reads as the operator G and the atom 'reen'"),
+    ("F Green & F blu", ["green", "blue"], "'Green' reads as the operator G and the atom 'reen'"),
+    ("GFoo", ["foo"], "'Foo' reads as the operator F and the atom 'oo'"),
+    ("a Red", ["a", "red"], "'Red' reads as the operator R and the atom 'ed'"),
+    ("F[0,1] ray", ["gray"], ""),  # 'ray' follows F[0,1]: nothing was glued
+    ("F ed", ["red"], ""),  # follows F, not R
+    ("F !reen", ["green"], ""),  # a negation between
+    ("F Green", ["reen"], ""),  # known: no note
+])
+def test_the_glued_operator_note_needs_the_operator_right_before_the_atom(text, names, note):
+    from mitlplan.logic.parser import glued_operator_hint
+
+    found = glued_operator_hint(parse_mitl(text), names)
+    assert (note in found) if note else found == ""

@@ -329,3 +329,15 @@ def test_python_numbers_of_other_types_are_read():
     data["abstraction"]["dt"] = [0.2]
     with pytest.raises(ScenarioError, match=r"dt must be a number or an exact text"):
         parse_scenario(data)
+
+
+def test_a_huge_bad_value_is_named_briefly(base):
+    """The value in a message is shown shortened, whatever its size (an integer beyond Python's digit limit for
+    text, a YAML file whose anchors expand to millions of strings)."""
+    huge = [["x" * 10**6] * 10**3] * 10**3
+    for value, shown in ((10**5000, r"\(a value of type int that cannot be shown\)$"), (huge, r"\[\['xxx")):
+        base.setdefault("synthesis", {})["strategy"] = value
+        message = r"synthesis\.strategy: Input should be 'auto', .*, got " + shown
+        with pytest.raises(ScenarioError, match=message) as info:
+            _problem(base)
+        assert len(str(info.value)) < 600

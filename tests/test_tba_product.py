@@ -1,4 +1,4 @@
-"""The Büchi WTS of Def. buchi_WTS with an explicit TBA: delay first (PAPER-NOTES item 4), caps, budgets, and
+"""The Büchi WTS of Def. buchi_WTS with an explicit TBA: delay first (docs/paper-notes.md, Sec. 7), caps, budgets, and
 agreement with the exact engine (``find_accepting_run``) on random WTS and random formulas of the fragment."""
 
 from __future__ import annotations

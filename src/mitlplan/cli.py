@@ -58,7 +58,11 @@ def _parse_formula_argument(text: str, parse):
     try:
         return parse(text)
     except MITLSyntaxError as exc:
-        if text.strip() and Path(text).is_file():
+        try:
+            a_file = bool(text.strip()) and Path(text).is_file()
+        except (OSError, ValueError):  # too long for a file name, a NUL byte: not a file
+            a_file = False
+        if a_file:
             raise MITLSyntaxError(f"{exc.reason} ({text!r} is a file: the formula comes first, then the file)",
                                   text=exc.text, position=exc.position) from None  # fmt: skip
         raise
@@ -76,7 +80,7 @@ def _cmd_check(args: argparse.Namespace) -> int:
     missing = sorted(atoms(phi) - word.atoms())
     if missing:  # as plan warns for a WTS: often a typo
         warn_user(f"atoms {missing} of the formula label no position of the word (they are always false)"
-                  f"{glued_operator_hint(missing[0], word.atoms())}")  # fmt: skip
+                  f"{glued_operator_hint(phi, word.atoms())}")  # fmt: skip
     verdict = holds(phi, word, args.position)
     print(f"{'satisfied' if verdict else 'violated'}: {phi} at position {args.position} of {word}")
     return 0 if verdict else 1

@@ -291,7 +291,12 @@ class AbstractionBounds:
         Returns
         -------
         bool
-            True when the pair is certified.
+            True when the pair is certified (False for ``dmax = 0`` or ``dt = 0``).
+
+        Raises
+        ------
+        ParameterError
+            For a negative ``dmax`` (a negative ``dt`` is a :class:`~mitlplan.errors.TimeValueError`).
 
         Examples
         --------
@@ -653,12 +658,14 @@ def check_parameters(system: CoupledSystem, *, R: object, lam: object, dmax: obj
         hf = float(h)
         lhs = (d or 0.0) / hf + b.M * b.L * hf
         rhs = (1 - lam_f) * v
-        # without dmax: some dmax > 0 must be admissible with dt, so M L dt < (1-lam) v_max strictly
-        ok_t = (lhs < rhs) if d is None else (lhs <= rhs * (1 + 1e-12) and interval is not None)
+        # without dmax: certified when some dmax > 0 passes certifies(dmax, dt) (the same relative tolerance of
+        # 1e-12), i.e. when the largest such dmax, dt ((1-lam) v_max (1 + 1e-12) - M L dt), is > 0
+        room = hf * (rhs * (1 + 1e-12) - b.M * b.L * hf)
+        ok_t = room > 0 if d is None else (lhs <= rhs * (1 + 1e-12) and interval is not None)
         if d is None:
             det = (f"M L dt = {b.M * b.L * hf:.6g} {'<' if ok_t else '>='} (1-lam) v_max = {rhs:.6g}, so "
-                   f"{'some' if ok_t else 'no'} dmax > 0 is admissible (M L dt^2 = {b.M * b.L * hf * hf:.6g} vs "
-                   f"(1-lam) v_max dt = {rhs * hf:.6g})")
+                   + (f"dmax up to {room:.6g} is admissible with this dt" if ok_t else "no dmax > 0 is admissible")
+                   + f" (M L dt^2 = {b.M * b.L * hf * hf:.6g} vs (1-lam) v_max dt = {rhs * hf:.6g})")
         else:
             det = f"dmax/dt + M L dt = {lhs:.6g} {'<=' if ok_t else '>'} (1-lam) v_max = {rhs:.6g}"
             if interval is not None:

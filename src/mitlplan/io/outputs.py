@@ -59,7 +59,11 @@ def write_outputs(plan, folder: str | Path, *, figures: bool = True, title: str 
     ...     [p.name for p in write_outputs(synthesize(problem), folder, figures=False)]
     ['plan.json', 'trajectories.csv']
     """
+    if not str(folder).strip():
+        raise MitlplanError(f"write_outputs needs a folder, got {folder!r}")
     folder = Path(folder)
+    if folder.exists() and not folder.is_dir():
+        raise MitlplanError(f"{folder}: is a file; give a folder (it is created if missing)")
     written: list[Path] = []
     try:
         written.append(write_json_atomic(folder / "plan.json", plan.to_json()))

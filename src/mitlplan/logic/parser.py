@@ -144,36 +144,66 @@ _WORD = re.compile(r"[A-Za-z_][A-Za-z0-9_]*")
 def _capital_word(text: str, position: int) -> str:
     """A note for a parse error at ``position`` inside a word that begins with a capital letter (``Red``): atoms
     begin with a lowercase letter or ``_``, and the capitals F, G, X, WX, U, R are operators. '' otherwise."""
+    if not 0 <= position < len(text):
+        return ""
     start = position
     while start > 0 and (text[start - 1].isalnum() or text[start - 1] == "_"):
         start -= 1
     word = _WORD.match(text, start)
     if word is None or not word.group()[0].isupper() or _OPERATOR_LETTERS.fullmatch(word.group()):
         return ""
+    if word.end() < len(text) and text[word.end()].isalnum():  # it goes on with letters no atom has (Grün)
+        return ""
     return (f" ({word.group()!r} is not an atom: atoms begin with a lowercase letter or '_', and F, G, X, WX, U, R "
             f"are operators; did you mean {word.group()[0].lower() + word.group()[1:]!r}?)")  # fmt: skip
 
 
-def glued_operator_hint(atom: str, names) -> str:
-    """A note for an unknown ``atom`` that a word beginning with capitals was read as (``Green`` is the operator
-    ``G`` and the atom ``reen``), when one of ``names`` is that word in lowercase; '' otherwise.
+def _glued_letters(phi: ast.Formula) -> dict[str, set[str]]:
+    """Per atom, the operator letters that can stand glued right before it in the text: the chain of unary temporal
+    operators without an interval directly above it (``G F oo`` gives ``GF`` for ``oo``), or ``U``/``R`` without an
+    interval when it is their right operand (``a Red`` is ``a R ed``); any other operator breaks the chain."""
+    found: dict[str, set[str]] = {}
+    stack = [(phi, "")]
+    while stack:
+        node, chain = stack.pop()
+        if isinstance(node, ast.Atom):
+            if chain:
+                found.setdefault(node.name, set()).add(chain)
+        elif isinstance(node, ast.UnaryTemporal):
+            stack.append((node.arg, chain + node.keyword if node.interval.is_everything else ""))
+        elif isinstance(node, ast.BinaryTemporal):
+            stack.append((node.left, ""))
+            stack.append((node.right, node.symbol if node.interval.is_everything else ""))
+        else:
+            stack.extend((child, "") for child in node.children())
+    return found
+
+
+def glued_operator_hint(phi: ast.Formula, names) -> str:
+    """A note for an atom of ``phi`` that is not among ``names`` but that a capitalised word was read as: ``Green``
+    is the operator ``G`` and the atom ``reen`` when one of ``names`` is ``green`` and ``reen`` stands right after an
+    operator ``G`` without an interval; '' otherwise.
 
     Examples
     --------
-    >>> print(glued_operator_hint("reen", ["green", "red"]))  # doctest: +NORMALIZE_WHITESPACE
+    >>> print(glued_operator_hint(parse_mitl("F Green"), ["green", "red"]))  # doctest: +NORMALIZE_WHITESPACE
      ('Green' reads as the operator G and the atom 'reen': atoms begin with a lowercase letter or '_'; did you mean
      'green'?)
-    >>> glued_operator_hint("blue", ["green"])
+    >>> glued_operator_hint(parse_mitl("F[0,1] ray"), ["gray"])  # 'ray' follows F[0,1]: no capitalised word
     ''
     """
-    for name in sorted(n for n in names if isinstance(n, str)):
-        prefix = name[: len(name) - len(atom)]
-        if len(name) > len(atom) and name.endswith(atom) and _OPERATOR_LETTERS.fullmatch(prefix.upper()):
-            ops = " ".join(re.findall(r"WX|[FGXUR]", prefix.upper()))
-            word = prefix.upper() + atom
-            operators = "operators" if " " in ops else "operator"
-            return (f" ({word!r} reads as the {operators} {ops} and the atom {atom!r}: atoms begin with a lowercase "
-                    f"letter or '_'; did you mean {name!r}?)")  # fmt: skip
+    known = {n for n in names if isinstance(n, str)}
+    glued = _glued_letters(phi)
+    for atom in sorted(ast.atoms(phi) - known):
+        for name in sorted(known):
+            prefix = name[: len(name) - len(atom)].upper()
+            if not (len(name) > len(atom) and name.endswith(atom) and _OPERATOR_LETTERS.fullmatch(prefix)):
+                continue
+            if any(chain.endswith(prefix) for chain in glued.get(atom, ())):
+                ops = " ".join(re.findall(r"WX|[FGXUR]", prefix))
+                operators = "operators" if " " in ops else "operator"
+                return (f" ({prefix + atom!r} reads as the {operators} {ops} and the atom {atom!r}: atoms begin with "
+                        f"a lowercase letter or '_'; did you mean {name!r}?)")  # fmt: skip
     return ""
 
 

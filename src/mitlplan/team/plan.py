@@ -212,12 +212,12 @@ class Problem:
             if unknown:
                 raise ScenarioError(
                     f"agents.{a.name}.formula uses {unknown}, which are not among its services "
-                    f"{sorted(a.services)}{glued_operator_hint(unknown[0], a.services)}"
+                    f"{sorted(a.services)}{glued_operator_hint(a.formula, a.services)}"
                 )
             nowhere = sorted(ast.atoms(a.formula) - offered)
             if nowhere:
                 raise ScenarioError(f"agents.{a.name}.formula uses {nowhere}, which no region of the workspace offers"
-                                    f"{glued_operator_hint(nowhere[0], offered)}")  # fmt: skip
+                                    f"{glued_operator_hint(a.formula, offered)}")  # fmt: skip
             if self.decomposition.find_cell(a.start) is None:
                 raise ScenarioError(f"agents.{a.name}.start {list(a.start)} is outside the workspace")
             h = ast.horizon(a.formula)

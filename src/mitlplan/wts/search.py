@@ -813,4 +813,4 @@ def _warn_unused_atoms(wts: WTS, phi: ast.Formula) -> None:
     missing = sorted(ast.atoms(phi) - wts.atoms())
     if missing:
         warn_user(f"atoms {missing} of the formula label no state of the WTS (they are always false)"
-                  f"{glued_operator_hint(missing[0], wts.atoms())}")  # fmt: skip
+                  f"{glued_operator_hint(phi, wts.atoms())}")  # fmt: skip
