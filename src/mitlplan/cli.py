@@ -50,13 +50,14 @@ def _read_structured(path: str) -> object:
         raise MitlplanError(f"{path}: not valid JSON: {exc}") from None
 
 
-def _parse_formula_argument(text: str, parse):
+def _parse_formula_argument(text: str):
     """The formula argument parsed; a syntax error in what names an existing file says the arguments may be
     swapped (``check`` takes the formula first)."""
     from .errors import MITLSyntaxError
+    from .logic.parser import parse_mitl
 
     try:
-        return parse(text)
+        return parse_mitl(text)
     except MITLSyntaxError as exc:
         try:
             a_file = bool(text.strip()) and Path(text).is_file()
@@ -71,11 +72,11 @@ def _parse_formula_argument(text: str, parse):
 def _cmd_check(args: argparse.Namespace) -> int:
     from .errors import warn_user
     from .logic.ast import atoms
-    from .logic.parser import glued_operator_hint, parse_mitl
+    from .logic.parser import glued_operator_hint
     from .logic.semantics import holds
     from .logic.words import TimedWord
 
-    phi = _parse_formula_argument(args.formula, parse_mitl)
+    phi = _parse_formula_argument(args.formula)
     word = TimedWord.from_json(_read_structured(args.wordfile))
     missing = sorted(atoms(phi) - word.atoms())
     if missing:  # as plan warns for a WTS: often a typo
@@ -175,18 +176,14 @@ PAPER_REPORTED_STEPS = {"a1": 6, "a2": 6, "a3": 5}  # Sec. simulation_results: 6
 
 
 def _check_out_path(option: str, out: str | None, *, folder: bool) -> None:
-    """``--out`` must name a folder, ``--json`` and ``--output`` a file (existing or not), whose missing folders can
-    be created: checked before any work is done."""
-    if not out:
-        return
-    path = Path(out)
-    if folder and path.exists() and not path.is_dir():
-        raise MitlplanError(f"{option} {out}: is a file; give a folder (it is created if missing)")
-    if not folder and path.is_dir():
-        raise MitlplanError(f"{option} {out}: is a folder; give a file name")
-    parent = next((p for p in path.absolute().parents if p.exists()), None)
-    if not path.exists() and parent is not None and not parent.is_dir():
-        raise MitlplanError(f"{option} {out}: {parent} is a file, so the folder cannot be created")
+    """:func:`mitlplan.io.results.check_output_path` of an output option, before any work is done."""
+    from .io.results import check_output_path
+
+    if out:
+        try:
+            check_output_path(out, folder=folder)
+        except MitlplanError as exc:
+            raise MitlplanError(f"{option} {exc}") from None
 
 
 def _check_out_folder(out: str | None) -> None:

@@ -149,7 +149,7 @@ def lipschitz_constants(system: CoupledSystem, *, lipschitz: str = "derived") ->
 def _edge_radius_text(system: CoupledSystem) -> str:
     """What ``bound="edge_laplacian"`` needs of ``R``, (C1)'s ``sqrt(max N_i) R > v_max`` included."""
     edge = min_radius(system, bound="edge_laplacian")
-    c1 = system.v_max / math.sqrt(max(system.degree(i) for i in range(system.n_agents)))
+    c1 = system.v_max / lipschitz_constants(system)[0]  # M = L_1 R > v_max
     return f"R > {c1:.6g}" if edge <= c1 * (1 + 1e-12) else f"R >= {edge:.6g}"
 
 

@@ -12,7 +12,7 @@ import logging
 from pathlib import Path
 
 from ..errors import MitlplanError
-from .results import write_json_atomic, write_text_atomic
+from .results import check_output_path, write_json_atomic, write_text_atomic
 
 log = logging.getLogger(__name__)
 
@@ -61,9 +61,8 @@ def write_outputs(plan, folder: str | Path, *, figures: bool = True, title: str 
     """
     if not str(folder).strip():
         raise MitlplanError(f"write_outputs needs a folder, got {folder!r}")
+    check_output_path(folder, folder=True)
     folder = Path(folder)
-    if folder.exists() and not folder.is_dir():
-        raise MitlplanError(f"{folder}: is a file; give a folder (it is created if missing)")
     written: list[Path] = []
     try:
         written.append(write_json_atomic(folder / "plan.json", plan.to_json()))

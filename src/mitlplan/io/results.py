@@ -28,6 +28,29 @@ def read_text(path: str | os.PathLike, error: type[Exception]) -> str:
         raise error(f"{path}: cannot be read ({exc.strerror or exc})") from None
 
 
+def check_output_path(path: str | os.PathLike, *, folder: bool) -> None:
+    """A MitlplanError unless ``path`` can be written: a folder (``folder``) or a file, existing or not, whose missing
+    folders can be created (no file where one of them would go).
+
+    Examples
+    --------
+    >>> check_output_path("/", folder=False)
+    Traceback (most recent call last):
+    ...
+    mitlplan.errors.MitlplanError: /: is a folder; give a file name
+    """
+    from ..errors import MitlplanError
+
+    given = Path(path)
+    if folder and given.exists() and not given.is_dir():
+        raise MitlplanError(f"{path}: is a file; give a folder (it is created if missing)")
+    if not folder and given.is_dir():
+        raise MitlplanError(f"{path}: is a folder; give a file name")
+    parent = next((p for p in given.absolute().parents if p.exists()), None)
+    if not given.exists() and parent is not None and not parent.is_dir():
+        raise MitlplanError(f"{path}: {parent} is a file, so the folder cannot be created")
+
+
 def _umask_mode() -> int:
     """The mode a plain ``open()`` would create files with (0666 minus the umask); mkstemp would give 0600."""
     mask = os.umask(0)

@@ -137,8 +137,12 @@ _TOO_DEEP = f"formula nested too deeply for Python's recursion limit ({sys.getre
 MAX_DEPTH = 300  # most operators nested in one formula: the semantics, the automata and printing recurse on it
 
 
-_OPERATOR_LETTERS = re.compile(r"(?:WX|[FGXUR])+")  # the operators spelled with capital letters
+# the operators spelled with capital letters, as the formula classes spell them (WX before X: the longer first)
+_CAPITAL_OPERATORS = tuple(sorted({c.keyword for c in (ast.Next, ast.WeakNext, ast.Eventually, ast.Always)}
+                                  | {c.symbol for c in (ast.Until, ast.Release)}, key=lambda k: (-len(k), k)))
+_OPERATOR_LETTERS = re.compile("(?:" + "|".join(_CAPITAL_OPERATORS) + ")+")
 _WORD = re.compile(r"[A-Za-z_][A-Za-z0-9_]*")
+_ATOM_RULE = "atoms begin with a lowercase letter or '_'"
 
 
 def _capital_word(text: str, position: int) -> str:
@@ -154,28 +158,29 @@ def _capital_word(text: str, position: int) -> str:
         return ""
     if word.end() < len(text) and text[word.end()].isalnum():  # it goes on with letters no atom has (Grün)
         return ""
-    return (f" ({word.group()!r} is not an atom: atoms begin with a lowercase letter or '_', and F, G, X, WX, U, R "
-            f"are operators; did you mean {word.group()[0].lower() + word.group()[1:]!r}?)")  # fmt: skip
+    return (f" ({word.group()!r} is not an atom: {_ATOM_RULE}, and {', '.join(_CAPITAL_OPERATORS)} are operators; "
+            f"did you mean {word.group()[0].lower() + word.group()[1:]!r}?)")  # fmt: skip
 
 
-def _glued_letters(phi: ast.Formula) -> dict[str, set[str]]:
-    """Per atom, the operator letters that can stand glued right before it in the text: the chain of unary temporal
-    operators without an interval directly above it (``G F oo`` gives ``GF`` for ``oo``), or ``U``/``R`` without an
-    interval when it is their right operand (``a Red`` is ``a R ed``); any other operator breaks the chain."""
-    found: dict[str, set[str]] = {}
-    stack = [(phi, "")]
+def _glued_operators(phi: ast.Formula) -> dict[str, set[tuple[str, ...]]]:
+    """Per atom, the operators that can stand glued right before it in the text, outermost first: the chain of
+    unary temporal operators without an interval directly above it (``G F oo`` gives ``("G", "F")`` for ``oo``), or
+    ``U``/``R`` without an interval when it is their right operand (``a Red`` is ``a R ed``); any other operator
+    breaks the chain."""
+    found: dict[str, set[tuple[str, ...]]] = {}
+    stack: list[tuple[ast.Formula, tuple[str, ...]]] = [(phi, ())]
     while stack:
         node, chain = stack.pop()
         if isinstance(node, ast.Atom):
             if chain:
                 found.setdefault(node.name, set()).add(chain)
         elif isinstance(node, ast.UnaryTemporal):
-            stack.append((node.arg, chain + node.keyword if node.interval.is_everything else ""))
+            stack.append((node.arg, (*chain, node.keyword) if node.interval.is_everything else ()))
         elif isinstance(node, ast.BinaryTemporal):
-            stack.append((node.left, ""))
-            stack.append((node.right, node.symbol if node.interval.is_everything else ""))
+            stack.append((node.left, ()))
+            stack.append((node.right, (node.symbol,) if node.interval.is_everything else ()))
         else:
-            stack.extend((child, "") for child in node.children())
+            stack.extend((child, ()) for child in node.children())
     return found
 
 
@@ -193,17 +198,16 @@ def glued_operator_hint(phi: ast.Formula, names) -> str:
     ''
     """
     known = {n for n in names if isinstance(n, str)}
-    glued = _glued_letters(phi)
+    glued = _glued_operators(phi)
     for atom in sorted(ast.atoms(phi) - known):
-        for name in sorted(known):
+        for name in sorted(n for n in known if len(n) > len(atom) and n.endswith(atom)):
             prefix = name[: len(name) - len(atom)].upper()
-            if not (len(name) > len(atom) and name.endswith(atom) and _OPERATOR_LETTERS.fullmatch(prefix)):
-                continue
-            if any(chain.endswith(prefix) for chain in glued.get(atom, ())):
-                ops = " ".join(re.findall(r"WX|[FGXUR]", prefix))
-                operators = "operators" if " " in ops else "operator"
-                return (f" ({prefix + atom!r} reads as the {operators} {ops} and the atom {atom!r}: atoms begin with "
-                        f"a lowercase letter or '_'; did you mean {name!r}?)")  # fmt: skip
+            for chain in glued.get(atom, ()):
+                ops = next((chain[k:] for k in range(len(chain)) if "".join(chain[k:]) == prefix), None)
+                if ops is not None:
+                    operators = "operators" if len(ops) > 1 else "operator"
+                    return (f" ({prefix + atom!r} reads as the {operators} {' '.join(ops)} and the atom {atom!r}: "
+                            f"{_ATOM_RULE}; did you mean {name!r}?)")  # fmt: skip
     return ""
 
 

@@ -347,9 +347,9 @@ class TeamPlan:
         replans = (st or {}).get("replans")
         lines += _transitions_notes(self)
         if replans:
-            first = "; ".join((st or {}).get("first_plan_failures", [])[:2])
+            first = "; ".join(st.get("first_plan_failures", [])[:2])
             outcome = "verified" if self.verified else "none verified"
-            flow = bool((st or {}).get("transitions_fallback"))
+            flow = bool(st.get("transitions_fallback"))
             lines.append(f"re-planned {len(replans)} time(s) without the transitions that failed step 5 ({outcome})"
                          + (f"; the first plan{' with transitions flow' if flow else ''}: {first}" if first else ""))
         if st:
