@@ -137,10 +137,10 @@ _TOO_DEEP = f"formula nested too deeply for Python's recursion limit ({sys.getre
 MAX_DEPTH = 300  # most operators nested in one formula: the semantics, the automata and printing recurse on it
 
 
-# the operators spelled with capital letters, as the formula classes spell them (WX before X: the longer first)
-_CAPITAL_OPERATORS = tuple(sorted({c.keyword for c in (ast.Next, ast.WeakNext, ast.Eventually, ast.Always)}
-                                  | {c.symbol for c in (ast.Until, ast.Release)}, key=lambda k: (-len(k), k)))
-_OPERATOR_LETTERS = re.compile("(?:" + "|".join(_CAPITAL_OPERATORS) + ")+")
+# the operators spelled with capital letters, as the formula classes spell them
+_CAPITAL_OPERATORS = tuple(c.keyword for c in (ast.Eventually, ast.Always, ast.Next, ast.WeakNext)) + tuple(
+    c.symbol for c in (ast.Until, ast.Release))
+_OPERATOR_LETTERS = re.compile("(?:" + "|".join(sorted(_CAPITAL_OPERATORS, key=len, reverse=True)) + ")+")
 _WORD = re.compile(r"[A-Za-z_][A-Za-z0-9_]*")
 _ATOM_RULE = "atoms begin with a lowercase letter or '_'"
 
