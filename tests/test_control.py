@@ -88,6 +88,19 @@ def test_practical_mode_reports_violations():
     assert "FAILED" in str(sat) or sat.ok
 
 
+def test_sample_times_are_the_nearest_floats_to_the_exact_times():
+    """Sample j of step k is at k dt + j dt / m, rounded once (no float noise such as 0.21000000000000002)."""
+    dec = decompose([(-10, 10), (-10, 10)], [], cell_size=2.5)
+    x0 = np.array([[-6.0, 0.0], [0.0, 6.0], [6.0, 0.0]])
+    start = [dec.cell_at(p) for p in x0]
+    plan = random_plan(np.random.default_rng(1), dec, SYS, start, 4, 0.5, 0.2)
+    for method in ("exact", "ivp"):
+        res = simulate(SYS, dec, plan, x0, lam=0.5, dt="0.2", samples_per_step=20, method=method)
+        expected = [float(Fraction(k, 5) + Fraction(j, 100)) for k in range(4) for j in range(21)]
+        assert res.t.tolist() == expected
+        assert repr(float(res.t[21])) == "0.2" and repr(float(res.t[22])) == "0.21"
+
+
 def test_transition_law_alone():
     i, j = DEC.cell_at((0.3, 0.3)), DEC.cell_at((0.35, 0.3))
     tgt = sorted(post(DEC, SYS, 0, i, {1: j}, lam=LAM, dt=DT))[0]

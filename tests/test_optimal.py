@@ -2,6 +2,7 @@
 independent integration of the dynamics, and used by step 5 when the transition law needs more than v_max."""
 
 import json
+from fractions import Fraction
 
 import numpy as np
 import pytest
@@ -65,6 +66,15 @@ def test_optimal_inputs_land_and_agree_with_an_independent_integration(seed, sub
     assert np.isclose(norms.max(axis=0), res.max_input_ratio).all()
     # every piece's input is attained in the dense trajectory, so the ratio is the true maximum
     assert res.input_ratio.shape == (4, 4)
+
+
+def test_sample_times_are_the_nearest_floats_to_the_exact_times():
+    """Point j of piece s of step k is at k dt + (s q + j) dt / (m q), rounded once; switch times twice."""
+    x0, plan = random_plan(np.random.default_rng(3), 3)
+    res = optimal_inputs(STAR, DEC, plan, x0, dt="0.25", substeps=2, samples_per_step=6)  # q = 3 points per piece
+    exact = [Fraction(k, 4) + Fraction(s * 3 + j, 24) for k in range(3) for s in range(2) for j in range(4)]
+    assert res.t.tolist() == [float(t) for t in exact]
+    assert repr(float(res.t[1])) == "0.041666666666666664" and float(res.t[-1]) == 0.75
 
 
 @settings(max_examples=10, deadline=None)

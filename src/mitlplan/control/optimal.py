@@ -27,6 +27,7 @@ input sequence for the nominal model, not a feedback law.
 from __future__ import annotations
 
 from collections.abc import Sequence
+from fractions import Fraction
 
 import numpy as np
 from scipy.linalg import expm
@@ -139,13 +140,12 @@ def optimal_inputs(system: CoupledSystem, decomposition: Decomposition, joint_ce
         for s in range(m):
             u = inputs[k * m + s]
             # each piece from its own start: a switch time appears twice, with the ending and the new input (as
-            # every k dt does between steps); both from one expression, so the two are the same float
+            # every k dt does between steps); each time is the float nearest to the exact k h + (s q + j) h / (m q)
             for j, (Ar, Br) in enumerate(parts):
-                tk.append(float(k * h) + (s * q + j) * hs / q)
+                tk.append(float((k + Fraction(s * q + j, m * q)) * h))
                 xk.append(Ar @ x + Br @ u)
                 vk.append(u)
             x = xk[-1]
-        tk[-1] = float((k + 1) * h)
         ts.append(np.array(tk))
         xs.append(np.stack(xk))
         vs.append(np.stack(vk))

@@ -391,9 +391,9 @@ def simulate(system: CoupledSystem, decomposition: Decomposition, joint_cells: S
             nb = tuple(int(config[j]) for j in system.neighbors(i))
             # the start was checked by _read_start; later steps start at landing points
             laws.append(law_for(abstractions[i], int(config[i]), nb, int(plan[k + 1][i]), x[i], check_start=False))
-        t0, t1 = float(k * h), float((k + 1) * h)
-        tk = np.linspace(t0, t1, m + 1)
-        tk[0], tk[-1] = t0, t1
+        # each sample time is the float nearest to the exact k h + j h / m (no float noise in the written times)
+        tk = np.array([float((k + Fraction(j, m)) * h) for j in range(m + 1)])
+        t0, t1 = float(tk[0]), float(tk[-1])
         if method == "exact":
             u = np.stack([law.velocity for law in laws])
             xk = x[None, :, :] + (s * hf)[:, None, None] * u[None, :, :]
