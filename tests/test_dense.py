@@ -14,11 +14,11 @@ from hypothesis import strategies as st
 from mitlplan import WTS, SearchBudgetExceeded, holds, parse_mitl
 from mitlplan.automata.alternating import FormulaAutomaton
 from mitlplan.wts import dense
+from mitlplan.wts.runs import _shortcut_lasso
 from mitlplan.wts.search import (
     Budget,
     WTSView,
     _Product,
-    _shortcut_lasso,
     finite_search,
     lasso_search,
     search_accepting_run,

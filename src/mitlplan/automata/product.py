@@ -466,7 +466,7 @@ def search_accepting_run_tba(
     ``seconds``, ``scale`` and, when found, ``tba_locations`` and ``product_path_states``: the TBA's location and
     the system's state at every position of the product path the search found. For a lasso that is its prefix and
     one loop; the returned run is that lasso written in its shortest form, and possibly cut to a cheaper lasso
-    (:func:`mitlplan.wts.search.build_run`), so the run can have fewer positions.
+    (:func:`mitlplan.wts.runs.build_run`), so the run can have fewer positions.
     Raises :class:`mitlplan.SearchBudgetExceeded` past ``max_states`` product states or ``timeout`` seconds.
 
     Parameters

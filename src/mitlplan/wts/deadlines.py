@@ -8,7 +8,7 @@ initial state can make it in time, no run satisfies ``phi``, on finite words as 
 answers "infeasible" without building the product. The check is sound, never complete: passing it says nothing.
 
 :func:`recurrent_goals` reads the other kind of top-level demand, ``G F p``: every satisfying lasso visits ``p``
-in its loop (used to skip candidate lassos in :func:`mitlplan.wts.search._shortcut_lasso`).
+in its loop (used to skip candidate lassos in :func:`mitlplan.wts.runs._shortcut_lasso`).
 """
 
 from __future__ import annotations
