@@ -22,6 +22,7 @@ from mitlplan.control.simulate import simulate
 from mitlplan.dynamics import CoupledSystem, abstraction_bounds, check_parameters
 from mitlplan.dynamics.graph import incidence_matrix
 from mitlplan.errors import MitlplanError
+from mitlplan.exact import to_fraction
 from mitlplan.io.scenario import load_scenario
 from mitlplan.team.plan import AgentTask, Problem, synthesize
 
@@ -154,7 +155,7 @@ WORD = TimedWord.finite([({"a"}, 0), (set(), 1)])
         (lambda: find_accepting_run(_Implicit(), parse_mitl("G F on"), durations=1), TypeError,
          "durations must be an iterable of numbers"),
         (lambda: find_accepting_run_tba(None, A2), TypeError, r"expected a WTS or a transition system"),
-        (lambda: parse_mitl("F " * 301 + "a"), MitlplanError, "formula nested too deeply: 301 operators"),
+        (lambda: parse_mitl("F " * 151 + "a"), MitlplanError, "formula nested too deeply: 151 operators"),
     ],
 )
 def test_more_wrong_inputs_get_one_clear_error(call, kind, message):
@@ -182,12 +183,28 @@ def test_numbers_of_other_types_are_read_as_numbers():
 
 
 def test_a_huge_decimal_exponent_is_refused_at_once():
-    """'1e1000000000' would build a billion-digit integer: refused by name (an exponent of 100000 is the bound)."""
-    with pytest.raises(MitlplanError, match=r"dt '1e1000000000' has a decimal exponent beyond \+-100000"):
+    """'1e1000000000' would build a billion-digit integer: refused by name (1000 digits are the bound)."""
+    with pytest.raises(MitlplanError, match=r"dt '1e1000000000' has more than 1000 digits"):
         Problem(SYSTEM, DEC, TASKS, lam=0.5, dt="1e1000000000", horizon=3)
-    with pytest.raises(MitlplanError, match="exponent beyond"):
+    with pytest.raises(MitlplanError, match="more than 1000 digits"):
         TimedWord.finite([({"a"}, Decimal("1e-200000"))])
     assert TimedWord.finite([({"a"}, "1e3")]).time_at(0) == 1000
+    assert TimedWord.finite([({"a"}, "1e1000")]).time_at(0) == 10**1000  # at the bound: read, and printable
+    assert str(parse_mitl("F[0," + "9" * 1000 + "] a")) == "F[0," + "9" * 1000 + "] a"
+
+
+@pytest.mark.parametrize("text", ["9" * 4301, "1/" + "3" * 5000, "1e5000", "0." + "1" * 1200])
+def test_numbers_too_long_to_print_are_refused_by_name(text):
+    """Python cannot print an integer of more than 4300 digits: such a time is refused when read, with the value
+    shown cut short (not in full), and so is a formula bound."""
+    with pytest.raises(MitlplanError, match=r"more than 1000 digits") as caught:
+        to_fraction(text, what="period")
+    assert str(caught.value).startswith("period '") and len(str(caught.value)) < 200
+    if "e" not in text:  # formula bounds have no exponents
+        with pytest.raises(MitlplanError, match=r"interval bound .* more than 1000 digits"):
+            parse_mitl(f"F[0,{text}] a")
+    with pytest.raises(MitlplanError, match=r"more than 1000 digits"):
+        to_fraction(int("9" * 1100))
 
 
 def _reach():
@@ -267,3 +284,62 @@ def test_a_landing_point_takes_a_fraction_radius():
     """A Fraction radius is a finite number: read as a float like the others (it ended in a formatting error)."""
     centre = np.array([0.5, 0.5])
     assert landing_point(DEC, 0, centre, Fraction(3, 10)).tolist() == landing_point(DEC, 0, centre, 0.3).tolist()
+
+
+def test_unknown_keys_of_mixed_types_are_named_not_sorted_into_a_type_error():
+    """A YAML mapping may mix key types ({1: 2, a: 3}): the message lists them instead of failing to sort them."""
+    from mitlplan.errors import WordError, WTSError
+
+    with pytest.raises(WordError, match=r"unknown keys \[1, 'a'\] in timed word"):
+        TimedWord.from_json({1: 2, "a": 3})
+    with pytest.raises(WTSError, match=r"unknown keys \[1, 'a'\]; expected states"):
+        WTS.from_dict({1: 2, "a": 3})
+
+
+def test_a_time_step_too_long_for_floating_point_is_refused_by_name():
+    """dt = 1e300 overflowed deep in the geometry (an OverflowError traceback); now it is refused when read, and a
+    ball of a huge radius holds every cell instead of overflowing."""
+    with pytest.raises(MitlplanError, match=r"dt must be at most 1e100 .*got 1e\+300"):
+        Problem(SYSTEM, DEC, TASKS, lam=0.5, dt="1e300", horizon=3)
+    assert DEC.cells_in_ball(DEC.centre(0), 1e300) == frozenset(range(DEC.n_cells))
+
+
+def test_yaml_aliases_that_expand_a_file_a_millionfold_are_refused_at_once():
+    """A 300-byte 'billion laughs' file took 19 s and 1 GB (its values shown in a message); aliases that repeat a
+    few values, as scenarios do with anchors, still read."""
+    import yaml
+
+    from mitlplan.io.results import load_yaml
+
+    levels = ["a: &l0 [x, x, x, x, x, x, x, x, x]"] + [f"l{k}: &l{k} [{', '.join([f'*l{k - 1}'] * 9)}]"
+                                                        for k in range(1, 8)]  # fmt: skip
+    with pytest.raises(yaml.YAMLError, match=r"aliases \(\*anchor\) expand it to [\d,]+ values from 9 containers"):
+        load_yaml("\n".join(levels))
+    with pytest.raises(yaml.YAMLError, match="contains itself"):
+        load_yaml("a: &x [1, *x]")
+    assert load_yaml("base: &b {v: 1}\nagents: [*b, *b]") == {"base": {"v": 1}, "agents": [{"v": 1}, {"v": 1}]}
+    assert len(load_yaml("\n".join(levels[:6]))["l5"]) == 9  # 9^6 values from 6 containers: below the limit
+
+
+def test_atomic_writes_follow_links_and_write_streams_in_place(tmp_path):
+    """A symbolic link's file is replaced (the link stays); a named pipe or /dev/null is written as a stream, not
+    replaced by a regular file (which, run as root, had turned /dev/full into a file)."""
+    import os
+    import stat
+    import threading
+
+    from mitlplan.io.results import write_text_atomic
+
+    (tmp_path / "real.txt").write_text("old")
+    (tmp_path / "link.txt").symlink_to("real.txt")
+    write_text_atomic(tmp_path / "link.txt", "new")
+    assert (tmp_path / "link.txt").is_symlink() and (tmp_path / "real.txt").read_text() == "new"
+
+    fifo = tmp_path / "pipe"
+    os.mkfifo(fifo)
+    got = []
+    reader = threading.Thread(target=lambda: got.append(fifo.read_text()))
+    reader.start()
+    write_text_atomic(fifo, "through the pipe")
+    reader.join(timeout=10)
+    assert got == ["through the pipe"] and stat.S_ISFIFO(os.stat(fifo).st_mode)  # (/dev/null takes the same path)

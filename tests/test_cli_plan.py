@@ -227,6 +227,36 @@ def test_file_options_are_checked_before_any_work(tmp_path, capsys):
     assert json.loads((tmp_path / "new" / "run.json").read_text(encoding="utf-8"))["status"] == "found"
 
 
+def test_empty_and_unwritable_output_paths_are_refused_before_any_work(tmp_path, capsys):
+    """An empty --json/--output/--out was ignored silently (nothing written, status 0); a folder nobody may write
+    into was found only after the whole solve."""
+    import os
+
+    for argv, option in ((["plan", "examples/paper_wts.yaml", "G F green", "--json", ""], "--json"),
+                         (["tba", "F[1,2] a", "--output", ""], "--output"),
+                         (["solve", "examples/two_agents.yaml", "--out", ""], "--out")):  # fmt: skip
+        assert main(argv) == 2
+        captured = capsys.readouterr()
+        assert f"{option} an empty path; give a" in captured.err and captured.out == ""
+    if os.geteuid() == 0:  # root may write anywhere: access() says yes
+        return
+    locked = tmp_path / "locked"
+    locked.mkdir(mode=0o555)
+    assert main(["solve", "examples/two_agents.yaml", "--out", str(locked / "out")]) == 2
+    captured = capsys.readouterr()
+    assert f"--out {locked / 'out'}: cannot write into {locked} (permission denied)" in captured.err
+    assert "status:" not in captured.out
+
+
+def test_file_errors_name_the_file(tmp_path, capsys):
+    empty = tmp_path / "empty.yaml"
+    empty.write_text("", encoding="utf-8")
+    assert main(["plan", str(empty), "F g"]) == 2
+    assert f"error: {empty}: a WTS description must be a mapping, got NoneType" in capsys.readouterr().err
+    assert main(["check", "F a", str(empty)]) == 2
+    assert f"error: {empty}: a timed word must be" in capsys.readouterr().err
+
+
 def test_integer_options_are_named_in_their_errors(capsys):
     assert main(["plan", "examples/paper_wts.yaml", "G F green", "--horizon", "-1"]) == 2
     assert "--horizon must be a whole number of transitions >= 0, got -1" in capsys.readouterr().err

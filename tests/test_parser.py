@@ -121,3 +121,40 @@ def test_the_glued_operator_note_needs_the_operator_right_before_the_atom(text, 
 
     found = glued_operator_hint(parse_mitl(text), names)
     assert (note in found) if note else found == ""
+
+
+
+def _nested(shape: str, depth: int) -> str:
+    if shape == "->":
+        return " -> ".join(["a"] * (depth + 1))
+    text = "a"
+    for _ in range(depth // 2):  # two operators a level
+        text = {"F&": f"F (a & {text})", "!&": f"!(a & {text})", "G->": f"G[0,1] (a -> {text})"}[shape]
+    return text
+
+
+@pytest.mark.parametrize("shape", ["F&", "!&", "G->", "->"])
+def test_every_formula_the_parser_takes_prints_and_evaluates_within_the_recursion_limit(shape):
+    """A formula at the nesting limit prints (round trip), goes to negation normal form, is evaluated and planned
+    for, even from 150 frames deep (a caller's own stack): before the limit was lowered to 150, formulas of depth
+    284-300 parsed and then failed to print with a RecursionError."""
+    from mitlplan import WTS, TimedWord, holds, search_accepting_run
+    from mitlplan.logic.parser import MAX_DEPTH, nesting_depth
+
+    phi = parse_mitl(_nested(shape, MAX_DEPTH))
+    assert MAX_DEPTH - 1 <= nesting_depth(phi) <= MAX_DEPTH
+    T = WTS(["s0"], ["s0"], [("s0", "s0", 1)], {"s0": {"a"}})
+    word = TimedWord.finite([({"a"}, 0)])
+
+    def deep(frames: int):
+        if frames:
+            return deep(frames - 1)
+        # (the negation normal form may nest one level deeper, a negated atom: printed, not parsed back)
+        return (parse_mitl(str(phi)) == phi, str(nnf(phi)).count("a") == str(phi).count("a"), holds(phi, word),
+                search_accepting_run(T, phi, max_states=10_000).status)  # fmt: skip
+
+    same, same_nnf, verdict, status = deep(150)
+    assert same and same_nnf
+    # on words of a's only, each shape is true but the alternating !(a & !(a & ...)) of 75 levels (odd: false)
+    expected = shape != "!&"
+    assert verdict is expected and status == ("found" if expected else "infeasible")

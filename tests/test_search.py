@@ -443,3 +443,13 @@ def test_float_durations_of_an_implicit_system_give_an_exact_tick_scale(duration
     run = find_accepting_run(_Blink(duration), parse_mitl("G F on"), durations=[duration])
     step = Fraction(str(duration)) if not isinstance(duration, str) else Fraction(duration)
     assert run is not None and run.cost == 2 * step
+
+
+def test_the_budget_holds_while_the_initial_configurations_are_built():
+    """A chain of <-> has exponentially many initial configurations: building them watches the budget (it took
+    37-68 s, regardless of timeout=3, before the automaton's initial step took the budget's watch)."""
+    T = WTS(["s0", "s1"], ["s0"], [("s0", "s1", 1), ("s1", "s0", 1)], {"s1": {"g"}})
+    phi = parse_mitl(" <-> ".join(f"F[0,{i + 1}] g" for i in range(10)))
+    with pytest.raises(SearchBudgetExceeded, match="max_states=1000: one automaton step combines") as caught:
+        search_accepting_run(T, phi, max_states=1000)
+    assert caught.value.stats["product_states"] == 0

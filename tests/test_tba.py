@@ -221,6 +221,15 @@ def test_unsatisfiable_formula_gives_an_empty_language():
     assert not A.accepts(TimedWord.finite([({"a"}, 0)])) and not A.accepts(TimedWord.finite([(set(), 0)]))
 
 
+def test_no_initial_location_gives_an_empty_language_and_consistent_exports():
+    from mitlplan.automata.export import tba_to_tck, tba_to_uppaal
+
+    A = TBA(locations=["q0"], initial=[], clocks=[], edges=[("q0", None, (), "q0")], accepting=["q0"])
+    assert A.initial == () and not A.accepts(TimedWord.lasso(prefix=[], loop=[(set(), 0)], period=1))
+    assert "edge:TBA:start:" not in tba_to_tck(A)  # the start location leads nowhere
+    assert "<source ref=\"id0\"/>" not in tba_to_uppaal(A)
+
+
 def test_main_automata_names_are_importable_from_the_package():
     import mitlplan.automata as automata
     from mitlplan.automata.from_mitl import tba_from_mitl as direct

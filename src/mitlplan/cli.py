@@ -50,6 +50,15 @@ def _read_structured(path: str) -> object:
         raise MitlplanError(f"{path}: not valid JSON: {exc}") from None
 
 
+def _from_file(path: str, read):
+    """``read(data)`` of the file's data, its errors prefixed with the file's name (as a scenario's are)."""
+    data = _read_structured(path)
+    try:
+        return read(data)
+    except MitlplanError as exc:
+        raise MitlplanError(f"{path}: {exc}") from None
+
+
 def _parse_formula_argument(text: str):
     """The formula argument parsed; a syntax error in what names an existing file says the arguments may be
     swapped (``check`` takes the formula first)."""
@@ -77,7 +86,7 @@ def _cmd_check(args: argparse.Namespace) -> int:
     from .logic.words import TimedWord
 
     phi = _parse_formula_argument(args.formula)
-    word = TimedWord.from_json(_read_structured(args.wordfile))
+    word = _from_file(args.wordfile, TimedWord.from_json)
     missing = sorted(atoms(phi) - word.atoms())
     if missing:  # as plan warns for a WTS: often a typo
         warn_user(f"atoms {missing} of the formula label no position of the word (they are always false)"
@@ -111,7 +120,7 @@ def _cmd_plan(args: argparse.Namespace) -> int:
     _check_positive_budget("timeout", args.timeout)
     _check_horizon_option(args.horizon)
     _check_out_file("--json", args.json)
-    wts = WTS.from_dict(_read_structured(args.wtsfile))
+    wts = _from_file(args.wtsfile, WTS.from_dict)
     phi = parse_mitl(args.formula)
     from .errors import SearchBudgetExceeded
     from .io.progress import search_progress
@@ -179,7 +188,7 @@ def _check_out_path(option: str, out: str | None, *, folder: bool) -> None:
     """:func:`mitlplan.io.results.check_output_path` of an output option, before any work is done."""
     from .io.results import check_output_path
 
-    if out:
+    if out is not None:
         try:
             check_output_path(out, folder=folder)
         except MitlplanError as exc:
@@ -488,6 +497,10 @@ def main(argv: Sequence[str] | None = None) -> int:
             return 130
         except (MitlplanError, ValueError, OSError) as exc:
             print(f"mitlplan {args.command}: error: {exc}", file=sys.stderr)
+            return 2
+        except RecursionError:  # an input nested beyond what the checks of its reader foresaw
+            print(f"mitlplan {args.command}: error: the input is nested too deeply for Python's recursion limit "
+                  f"({sys.getrecursionlimit()}); split it up", file=sys.stderr)  # fmt: skip
             return 2
 
 

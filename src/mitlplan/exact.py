@@ -18,15 +18,27 @@ from .errors import TimeValueError
 TimeLike = int | str | Fraction | float | Decimal
 
 
-MAX_EXPONENT = 100_000  # most decimal exponent read exactly (10**100000 takes milliseconds; 1e1000000000 would not)
+MAX_DIGITS = 1000  # most decimal digits of a time's numerator or denominator (beyond: a TimeValueError)
+MAX_EXPONENT = MAX_DIGITS  # most decimal exponent read (1e1000000000 would build a billion-digit integer first)
+_MAX_BITS = int(MAX_DIGITS * math.log2(10)) + 1  # an integer below 10**MAX_DIGITS has at most this many bits
+
+
+def _shown(value: object, limit: int = 40) -> str:
+    """``repr(value)``, cut in the middle beyond ``limit`` characters (a 5000-digit number in a message)."""
+    text = repr(value)
+    return text if len(text) <= limit else f"{text[: limit // 2]}...{text[-limit // 2 :]} ({len(text)} characters)"
+
+
+def _too_long(what: str, value: object) -> TimeValueError:
+    return TimeValueError(f"{what} {_shown(value)} has more than {MAX_DIGITS} digits, which mitlplan does not read")
 
 
 def _exact_decimal(dec: Decimal, what: str, value: object) -> Fraction:
-    """``dec`` as a Fraction, or a TimeValueError when its exponent is beyond ``MAX_EXPONENT`` (``1e1000000000``
-    would build a billion-digit integer)."""
-    if abs(dec.as_tuple().exponent) > MAX_EXPONENT:  # type: ignore[arg-type]
-        raise TimeValueError(f"{what} {value!r} has a decimal exponent beyond +-{MAX_EXPONENT}, which mitlplan "
-                             "does not read exactly")  # fmt: skip
+    """``dec`` as a Fraction, or a TimeValueError when its exponent or digits go beyond ``MAX_DIGITS``
+    (``1e1000000000`` would build a billion-digit integer)."""
+    sign, digits, exponent = dec.as_tuple()
+    if abs(exponent) > MAX_EXPONENT or len(digits) > MAX_DIGITS:  # type: ignore[arg-type]
+        raise _too_long(what, value)
     return Fraction(dec)
 
 
@@ -88,6 +100,8 @@ def to_fraction(value: object, *, what: str = "time", allow_negative: bool = Fal
         try:
             if "/" in text:
                 num, den = text.split("/", 1)
+                if max(len(num), len(den)) > MAX_DIGITS + 2:  # a sign and spaces aside
+                    raise _too_long(what, value)
                 result = Fraction(int(num), int(den))
             else:
                 dec = Decimal(text)
@@ -122,6 +136,8 @@ def to_fraction(value: object, *, what: str = "time", allow_negative: bool = Fal
                 f"{what} must be an int, a decimal string, a Fraction or a float, got {type(value).__name__} "
                 f"{value!r}"
             ) from None
+    if max(abs(result.numerator), result.denominator).bit_length() > _MAX_BITS:
+        raise _too_long(what, value)
     if result < 0 and not allow_negative:
         raise TimeValueError(f"{what} must be >= 0, got {format_fraction(result)}")
     return result

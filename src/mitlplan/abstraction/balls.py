@@ -109,9 +109,9 @@ class BallQueries:
         if r <= 0:
             return frozenset()
         r2 = r * r
-        if i0 == 0 and j0 == 0 and i1 == nx_ - 1 and j1 == ny_ - 1 and max(
-            abs(cx - x0), abs(x0 + nx_ * hx - cx)
-        ) ** 2 + max(abs(cy - y0), abs(y0 + ny_ * hy - cy)) ** 2 < r2:  # the disk holds the whole grid: every cell
+        if i0 == 0 and j0 == 0 and i1 == nx_ - 1 and j1 == ny_ - 1 and math.hypot(
+            max(abs(cx - x0), abs(x0 + nx_ * hx - cx)), max(abs(cy - y0), abs(y0 + ny_ * hy - cy))
+        ) < r:  # the disk holds the whole grid: every cell (hypot: no overflow for a huge radius)
             everything = self.__dict__.get("_all_cells")
             if everything is None:
                 everything = frozenset(range(self.n_cells))

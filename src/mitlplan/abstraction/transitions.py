@@ -107,7 +107,7 @@ def read_dt(dt: object) -> Fraction:
     Raises
     ------
     ParameterError
-        If ``dt <= 0``.
+        If ``dt <= 0`` or ``dt > 1e100`` (``MAX_DT``).
     TimeValueError
         If ``dt`` is not an exact non-negative number.
 
@@ -119,7 +119,18 @@ def read_dt(dt: object) -> Fraction:
     h = to_fraction(dt, what="dt", allow_negative=True)
     if h <= 0:
         raise ParameterError(f"dt must be > 0, got {format_fraction(h)}")
+    if h > MAX_DT:
+        raise ParameterError(too_long_dt(h))
     return h
+
+
+MAX_DT = 10**100  # the longest time step: dt * v_max and the balls' radii stay far from float overflow
+
+
+def too_long_dt(h: Fraction) -> str:
+    """The message for a time step beyond ``MAX_DT``."""
+    return f"dt must be at most 1e100 (positions are computed in floating point, where a step that long overflows), " \
+           f"got {float(h):g}"  # fmt: skip
 
 
 def neighbour_tuple(system: CoupledSystem, decomposition: Decomposition, agent: int,

@@ -77,14 +77,14 @@ def _and(a: DNF, b: DNF, watch: Callable[[int], None] | None = None) -> DNF:
     return _minimal((x | y for x in a for y in b), watch)
 
 
-def _or(a: DNF, b: DNF) -> DNF:
+def _or(a: DNF, b: DNF, watch: Callable[[int], None] | None = None) -> DNF:
     if a == _TRUE or b == _TRUE:
         return _TRUE
     if not a:
         return b
     if not b:
         return a
-    return _minimal(a | b)
+    return _minimal(a | b, watch)
 
 
 @dataclass(frozen=True, slots=True)
@@ -227,7 +227,7 @@ class FormulaAutomaton:
         return len(self.nodes) - 1
 
     # ------------------------------------------------------------------------------------- semantics
-    def eval0(self, fid: int, labels: frozenset) -> DNF:
+    def eval0(self, fid: int, labels: frozenset, watch: Callable[[int], None] | None = None) -> DNF:
         """DNF of obligations for the next position that make formula ``fid`` true here (clock 0).
 
         Parameters
@@ -262,17 +262,17 @@ class FormulaAutomaton:
         elif k == _CONST:
             out = _TRUE if node.value else _FALSE
         elif k == _AND:
-            out = _and(self.eval0(node.children[0], labels), self.eval0(node.children[1], labels))
+            out = _and(self.eval0(node.children[0], labels, watch), self.eval0(node.children[1], labels, watch), watch)
         elif k == _OR:
-            out = _or(self.eval0(node.children[0], labels), self.eval0(node.children[1], labels))
+            out = _or(self.eval0(node.children[0], labels, watch), self.eval0(node.children[1], labels, watch), watch)
         elif k in (_NEXT, _WNEXT):
             out = frozenset({frozenset({(fid, 0)})})
         else:
-            out = self.step((fid, 0), labels)
+            out = self.step((fid, 0), labels, watch)
         self._eval_cache[key] = out
         return out
 
-    def step(self, obligation: Obligation, labels: frozenset) -> DNF:
+    def step(self, obligation: Obligation, labels: frozenset, watch: Callable[[int], None] | None = None) -> DNF:
         """Unfold one temporal obligation at a position with ``labels`` (clock already advanced).
 
         Parameters
@@ -304,23 +304,23 @@ class FormulaAutomaton:
         inside = node.inside(c)
         keep = frozenset({frozenset({obligation})}) if node.alive(c) else None
         if k == _NEXT:
-            out = self.eval0(node.children[0], labels) if inside else _FALSE
+            out = self.eval0(node.children[0], labels, watch) if inside else _FALSE
         elif k == _WNEXT:
-            out = self.eval0(node.children[0], labels) if inside else _TRUE
+            out = self.eval0(node.children[0], labels, watch) if inside else _TRUE
         elif k == _EV:
-            now = self.eval0(node.children[0], labels) if inside else _FALSE
-            out = _or(now, keep or _FALSE)
+            now = self.eval0(node.children[0], labels, watch) if inside else _FALSE
+            out = _or(now, keep or _FALSE, watch)
         elif k == _ALW:
-            now = self.eval0(node.children[0], labels) if inside else _TRUE
-            out = _and(now, keep or _TRUE)
+            now = self.eval0(node.children[0], labels, watch) if inside else _TRUE
+            out = _and(now, keep or _TRUE, watch)
         elif k == _UNTIL:
-            now = self.eval0(node.children[1], labels) if inside else _FALSE
-            later = _and(self.eval0(node.children[0], labels), keep) if keep is not None else _FALSE
-            out = _or(now, later)
+            now = self.eval0(node.children[1], labels, watch) if inside else _FALSE
+            later = _and(self.eval0(node.children[0], labels, watch), keep, watch) if keep is not None else _FALSE
+            out = _or(now, later, watch)
         elif k == _REL:
-            now = self.eval0(node.children[1], labels) if inside else _TRUE
-            later = _or(self.eval0(node.children[0], labels), keep or _TRUE)
-            out = _and(now, later)
+            now = self.eval0(node.children[1], labels, watch) if inside else _TRUE
+            later = _or(self.eval0(node.children[0], labels, watch), keep or _TRUE, watch)
+            out = _and(now, later, watch)
         else:  # pragma: no cover - only temporal obligations are carried
             raise TypeError(f"not a temporal obligation: {self.nodes[fid].formula}")
         self._step_cache[key] = out
@@ -346,13 +346,16 @@ class FormulaAutomaton:
             return config
         return frozenset(rest) | frozenset(best.items())
 
-    def initial(self, labels: frozenset) -> list[Config]:
+    def initial(self, labels: frozenset, watch: Callable[[int], None] | None = None) -> list[Config]:
         """Configurations after reading position 0 with ``labels``: the minimal ways to satisfy the formula.
 
         Parameters
         ----------
         labels : frozenset of str
             The atoms true at position 0.
+        watch : callable, optional
+            Called with the size of the work at hand, as in :meth:`successors` (it raises to stop the work: a
+            formula such as a chain of ``<->`` can have exponentially many initial configurations).
 
         Returns
         -------
@@ -366,7 +369,7 @@ class FormulaAutomaton:
         >>> A.initial(frozenset()), [sorted(c) for c in A.initial(frozenset({"p"}))]
         ([], [[(2, 0)]])
         """
-        return self._simplify(self.eval0(self.root, labels))
+        return self._simplify(self.eval0(self.root, labels, watch), watch)
 
     def advance(self, config: Config, delay: int) -> Config:
         """Advance every clock of ``config`` by ``delay`` ticks (clocks stop at their node's cap).
@@ -431,7 +434,7 @@ class FormulaAutomaton:
             return found
         result = _TRUE
         for obligation in sorted(self.advance(config, delay)):
-            result = _and(result, self.step(obligation, labels), watch)
+            result = _and(result, self.step(obligation, labels, watch), watch)
             if not result:
                 break
         out = self._simplify(result, watch)

@@ -165,7 +165,8 @@ class TBA:
     Parameters
     ----------
     locations, initial, clocks : sequence of str
-        ``Q``, ``Q_init`` and ``C`` (identifiers).
+        ``Q``, ``Q_init`` and ``C`` (identifiers). ``Q_init`` may be empty (``Q_init`` is any subset of ``Q``):
+        the automaton then accepts no word, and its exports have a start location without edges.
     edges : sequence
         :class:`Edge` objects or ``(source, guard, resets, target)`` tuples (guard ``None`` means ``true``).
     accepting : iterable of str

@@ -5,6 +5,7 @@ from __future__ import annotations
 import errno
 import json
 import os
+import stat
 import tempfile
 from functools import lru_cache
 from pathlib import Path
@@ -41,6 +42,8 @@ def check_output_path(path: str | os.PathLike, *, folder: bool) -> None:
     """
     from ..errors import MitlplanError
 
+    if not str(path):
+        raise MitlplanError(f"an empty path; give a {'folder' if folder else 'file name'}")
     given = Path(path)
     if folder and given.exists() and not given.is_dir():
         raise MitlplanError(f"{path}: is a file; give a folder (it is created if missing)")
@@ -49,6 +52,15 @@ def check_output_path(path: str | os.PathLike, *, folder: bool) -> None:
     parent = next((p for p in given.absolute().parents if p.exists()), None)
     if not given.exists() and parent is not None and not parent.is_dir():
         raise MitlplanError(f"{path}: {parent} is a file, so the folder cannot be created")
+    try:
+        stream = given.exists() and not folder and not stat.S_ISREG(os.stat(given).st_mode)
+    except OSError:
+        stream = False
+    if stream:  # /dev/stdout, a named pipe: written in place (an open descriptor's rights are not access()'s)
+        return
+    home = given if folder and given.is_dir() else next((p for p in given.absolute().parents if p.is_dir()), None)
+    if home is not None and not os.access(home, os.W_OK | os.X_OK):  # the files go there (atomically, by rename)
+        raise MitlplanError(f"{path}: cannot write into {home} (permission denied)")
 
 
 def _umask_mode() -> int:
@@ -95,6 +107,9 @@ def write_text_atomic(path: str | os.PathLike, text: str) -> Path:
 def write_bytes_atomic(path: str | os.PathLike, data: bytes) -> Path:
     r"""Write ``data`` to ``path`` atomically (temporary sibling, then rename); parent folders are created.
 
+    A symbolic link is followed (the file it points to is replaced, the link stays); a path that is not a regular
+    file (``/dev/stdout``, ``/dev/null``, a named pipe) is written in place, as a stream, and never replaced.
+
     Parameters
     ----------
     path : str or PathLike
@@ -124,6 +139,17 @@ def write_bytes_atomic(path: str | os.PathLike, data: bytes) -> Path:
     target = Path(path)
     if target.is_dir():  # say so here: os.replace would name the temporary file
         raise IsADirectoryError(errno.EISDIR, "is a directory, expected a file path", str(target))
+    try:
+        kind = os.stat(target).st_mode  # through symbolic links
+    except OSError:
+        kind = None
+    if kind is not None and not stat.S_ISREG(kind):
+        # a stream or device (/dev/stdout, a named pipe, /dev/null): written in place, never replaced by a file
+        with open(target, "wb") as handle:
+            handle.write(data)
+        return Path(path)
+    if target.is_symlink():  # the file the link points to is written (atomically); the link stays
+        target = Path(os.path.realpath(target))
     target.parent.mkdir(parents=True, exist_ok=True)
     fd, tmp = tempfile.mkstemp(prefix=f".{target.name}.", dir=target.parent)
     try:
@@ -134,7 +160,7 @@ def write_bytes_atomic(path: str | os.PathLike, data: bytes) -> Path:
     except BaseException:
         Path(tmp).unlink(missing_ok=True)
         raise
-    return target
+    return Path(path)
 
 
 def write_json_atomic(path: str | os.PathLike, data: object) -> Path:
@@ -195,9 +221,51 @@ def load_yaml(text: str, *, name: str | None = None) -> object:
     if name is not None:
         loader.name = name
     try:
-        return loader.get_single_data()
+        data = loader.get_single_data()
     finally:
         loader.dispose()
+    _check_aliases(data)
+    return data
+
+
+_EXPANDED_VALUES = 1_000_000  # aliases may repeat values, but not expand a file beyond this many (and 10x its own)
+
+
+def _check_aliases(data: object) -> None:
+    """Refuse a document whose aliases (``&anchor`` ... ``*anchor``) expand it to more than ``_EXPANDED_VALUES``
+    values and ten times the values it stores ("billion laughs": 300 bytes that expand to 10^8 strings, which any
+    later walk over them, or a message showing one, would take minutes and gigabytes to go through), or make it
+    contain itself. A ``yaml.YAMLError``."""
+    import yaml
+
+    sizes: dict[int, int] = {}  # id -> expanded size of a container (aliases are shared objects)
+    open_: set[int] = set()
+
+    def size(value: object) -> int:
+        if not isinstance(value, dict | list):
+            return 1
+        key = id(value)
+        found = sizes.get(key)
+        if found is not None:
+            return found
+        if key in open_:
+            raise yaml.YAMLError("the document contains itself through an alias (&anchor ... *anchor inside it)")
+        open_.add(key)
+        children = [*value.keys(), *value.values()] if isinstance(value, dict) else value
+        total = 1 + sum(size(v) for v in children)
+        open_.discard(key)
+        sizes[key] = total
+        return total
+
+    try:
+        expanded = size(data)
+    except RecursionError:
+        raise yaml.YAMLError("the document is nested too deeply to read") from None
+    stored = max(1, len(sizes))
+    if expanded > _EXPANDED_VALUES and expanded > 10 * stored:
+        raise yaml.YAMLError(f"the document's aliases (*anchor) expand it to {expanded:,} values from "
+                             f"{stored:,} containers; mitlplan reads at most {_EXPANDED_VALUES:,} values expanded "
+                             "this way")  # fmt: skip
 
 
 @lru_cache(maxsize=1)

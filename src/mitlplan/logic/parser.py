@@ -134,7 +134,8 @@ def _expected_text(expected) -> str:
 
 
 _TOO_DEEP = f"formula nested too deeply for Python's recursion limit ({sys.getrecursionlimit()}); split it up"
-MAX_DEPTH = 300  # most operators nested in one formula: the semantics, the automata and printing recurse on it
+MAX_DEPTH = 150  # most operators nested in one formula: printing (3-4 frames a level), nnf, the semantics and the
+# automata recurse on it, within Python's recursion limit of 1000 and the caller's own frames
 
 
 # the operators spelled with capital letters, as the formula classes spell them
@@ -247,7 +248,7 @@ def parse_mitl(text: str) -> ast.Formula:
     ------
     MITLSyntaxError
         If ``text`` is not a string, is empty, or is not a well-formed formula (the message points at the position),
-        or nests more than ``MAX_DEPTH`` (300) operators on one path (:func:`nesting_depth`).
+        or nests more than ``MAX_DEPTH`` (150) operators on one path (:func:`nesting_depth`).
 
     Examples
     --------

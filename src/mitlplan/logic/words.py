@@ -276,7 +276,7 @@ class TimedWord:
             raise WordError(f"a timed word must be a JSON object or list, got {type(data).__name__}")
         unknown = set(data) - {"prefix", "loop", "period"}
         if unknown:
-            raise WordError(f"unknown keys {sorted(unknown)} in timed word; expected prefix, loop, period")
+            raise WordError(f"unknown keys {sorted(unknown, key=str)} in timed word; expected prefix, loop, period")
         if "loop" in data and data["loop"] is not None:
             if "period" not in data:
                 raise WordError("a timed word with a loop needs a 'period'")

@@ -21,7 +21,7 @@ from fractions import Fraction
 import numpy as np
 
 from ..abstraction.decomposition import Decomposition
-from ..abstraction.transitions import TRANSITIONS, AgentAbstraction, TransitionError
+from ..abstraction.transitions import MAX_DT, TRANSITIONS, AgentAbstraction, TransitionError, too_long_dt
 from ..control.optimal import optimal_inputs
 from ..control.simulate import simulate
 from ..dynamics.bounds import BOUNDS, ParameterReport, check_parameters
@@ -186,6 +186,8 @@ class Problem:
         object.__setattr__(self, "dt", to_fraction(self.dt, what="dt", allow_negative=True))
         if self.dt <= 0:
             raise ScenarioError(f"dt must be > 0, got {format_fraction(self.dt)}")
+        if self.dt > MAX_DT:
+            raise ScenarioError(too_long_dt(self.dt))
         if isinstance(self.lam, bool) or not isinstance(self.lam, int | float) or not 0 <= self.lam < 1:
             raise ScenarioError(f"lam must be a number in [0, 1) (the free share of v_max), got {self.lam!r}")
         if self.mode not in MODES:

@@ -301,7 +301,7 @@ class _Product:
     def initial(self, *, breakpoint: bool) -> list[tuple]:
         out = []
         for s in self.system.initial_states():
-            for config in self.aut.initial(self.label(s)):
+            for config in self.aut.initial(self.label(s), watch=self.budget.watch):
                 out.append((s, config, frozenset()) if breakpoint else (s, config))
         return out
 

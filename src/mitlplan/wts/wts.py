@@ -547,7 +547,8 @@ class WTS:
             hint = ""
             if {"workspace", "agents"} & unknown and "states" not in data:
                 hint = " (this looks like a scenario, which `mitlplan solve SCENARIO --out DIR` solves)"
-            raise WTSError(f"unknown keys {sorted(unknown)}; expected states, initial, transitions, labels{hint}")
+            raise WTSError(f"unknown keys {sorted(unknown, key=str)}; expected states, initial, transitions, "
+                           f"labels{hint}")  # fmt: skip
         for key in ("states", "initial", "transitions"):
             if key not in data:
                 raise WTSError(f"missing key {key!r}")
