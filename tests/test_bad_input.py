@@ -343,3 +343,24 @@ def test_atomic_writes_follow_links_and_write_streams_in_place(tmp_path):
     write_text_atomic(fifo, "through the pipe")
     reader.join(timeout=10)
     assert got == ["through the pipe"] and stat.S_ISFIFO(os.stat(fifo).st_mode)  # (/dev/null takes the same path)
+
+
+def test_a_transition_built_by_hand_is_checked_like_a_tuple():
+    """``Transition(..., duration=0)`` went into a WTS unchecked (the search failed later without naming it)."""
+    from mitlplan.errors import WTSError
+    from mitlplan.wts.wts import Transition
+
+    for duration, message in ((Fraction(0), "duration must be > 0"), (-1, "duration must be > 0"),
+                              ("abc", "transitions\\[0\\] duration must be an integer")):  # fmt: skip
+        with pytest.raises(WTSError, match=message):
+            WTS(["s0", "s1"], ["s0"], [Transition("s0", "s1", duration)])
+    assert WTS(["s0", "s1"], ["s0"], [Transition("s0", "s1", "1/2")]).transitions[0].duration == Fraction(1, 2)
+
+
+@pytest.mark.parametrize("text", ["1_000", "١٢", "-1/-3", "0x10", "1/ -3"])
+def test_time_text_outside_the_documented_forms_is_refused(text):
+    """Integers, decimals (with an exponent) and ratios p/q in ASCII digits: Decimal's underscores and other
+    scripts' digits were read silently."""
+    with pytest.raises(MitlplanError, match="must be an integer, a decimal such as '0.2' or a ratio"):
+        to_fraction(text, allow_negative=True)
+    assert [to_fraction(t) for t in ("1e3", " 1 / 3 ", ".5", "+2")] == [1000, Fraction(1, 3), Fraction(1, 2), 2]

@@ -69,6 +69,17 @@ def test_duplicate_agent_names_are_reported_under_agents(base):
         parse_scenario(base, source="tiny.yaml")
 
 
+def test_an_agent_name_longer_than_100_characters_is_refused(base):
+    """Names go into every figure: a 10,000-character name made --figures take 220 s."""
+    base["agents"][0]["name"] = "x" * 101
+    base["edges"] = [["x" * 101, "r2"]]
+    with pytest.raises(ScenarioError, match=r"agents\.0\.name: an agent name has at most 100 characters, "
+                                            r"got 101: 'xxx"):  # fmt: skip
+        parse_scenario(base, source="tiny.yaml")
+    base["agents"][0]["name"] = base["edges"][0][0] = "x" * 100
+    assert parse_scenario(base, source="tiny.yaml").spec.agents[0].name == "x" * 100
+
+
 def test_bad_formula_text(base):
     base["agents"][0]["formula"] = "F[0.2,1.2 a"
     with pytest.raises(ScenarioError, match=r"tiny\.yaml: agents\.r1\.formula: unexpected"):

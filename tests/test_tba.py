@@ -306,3 +306,24 @@ def test_clock_names_true_and_false_are_refused():
             ClockAtom(name, "<", 1)
         with pytest.raises(AutomatonError, match=rf"clock name '{name}' is a keyword"):
             TBA(["q0", "q1"], ["q0"], [name], [("q0", None, [name], "q1")], ["q1"])
+
+
+def test_long_clock_constraints_parse_back_and_deep_ones_get_a_clear_error():
+    """A chain of 5000 conjuncts round-trips (the grammar reads a chain as one flat rule; 500 failed with lark's
+    RecursionError); thousands of nested negations give an AutomatonError."""
+    from mitlplan.automata.clock_parser import parse_clock_constraint
+    from mitlplan.automata.clocks import conjunction, disjunction
+
+    long = disjunction([conjunction([Clock(f"c{i}") < 1 for i in range(5000)]), Clock("d").eq(0)])
+    assert parse_clock_constraint(str(long)) == long
+    with pytest.raises(AutomatonError, match="nested too deeply"):
+        parse_clock_constraint("!" * 5000 + "c < 1")
+
+
+def test_atoms_must_be_a_list_of_names():
+    """``atoms="abc"`` was read as the atoms a, b, c."""
+    with pytest.raises(AutomatonError, match="expected a list of atom names, got 'abc'"):
+        TBA(["q0"], ["q0"], [], [], [], atoms="abc")
+    with pytest.raises(AutomatonError, match="atom name 'A-b' is not an identifier"):
+        TBA(["q0"], ["q0"], [], [], [], atoms=["A-b"])
+    assert TBA(["q0"], ["q0"], [], [], [], atoms=["a", "b", "a"]).atoms == frozenset({"a", "b"})

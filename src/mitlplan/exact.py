@@ -9,6 +9,7 @@ from __future__ import annotations
 
 import math
 import numbers
+import re
 from collections.abc import Iterable
 from decimal import Decimal, InvalidOperation
 from fractions import Fraction
@@ -18,6 +19,7 @@ from .errors import TimeValueError
 TimeLike = int | str | Fraction | float | Decimal
 
 
+_TIME_TEXT = re.compile(r"[+-]?(\d+\.?\d*|\.\d+)([eE][+-]?\d+)?\Z|[+-]?\d+\s*/\s*\d+\Z", re.ASCII)
 MAX_DIGITS = 1000  # most decimal digits of a time's numerator or denominator (beyond: a TimeValueError)
 MAX_EXPONENT = MAX_DIGITS  # most decimal exponent read (1e1000000000 would build a billion-digit integer first)
 _MAX_BITS = int(MAX_DIGITS * math.log2(10)) + 1  # an integer below 10**MAX_DIGITS has at most this many bits
@@ -98,6 +100,8 @@ def to_fraction(value: object, *, what: str = "time", allow_negative: bool = Fal
     elif isinstance(value, str):
         text = value.strip()
         try:
+            if not _TIME_TEXT.match(text):  # ASCII digits in the documented forms only (not "1_000", not "١٢")
+                raise ValueError(text)
             if "/" in text:
                 num, den = text.split("/", 1)
                 if max(len(num), len(den)) > MAX_DIGITS + 2:  # a sign and spaces aside
@@ -112,7 +116,7 @@ def to_fraction(value: object, *, what: str = "time", allow_negative: bool = Fal
             raise
         except (ValueError, InvalidOperation, ZeroDivisionError):
             raise TimeValueError(
-                f"{what} must be an integer, a decimal such as '0.2' or a ratio such as '1/3', got {value!r}"
+                f"{what} must be an integer, a decimal such as '0.2' or a ratio such as '1/3', got {_shown(value, 60)}"
             ) from None
     else:
         try:  # numpy scalars and other numbers

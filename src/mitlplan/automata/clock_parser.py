@@ -41,11 +41,11 @@ class _ToConstraint(Transformer):
     def not_op(self, arg: ClockConstraint) -> ClockConstraint:
         return Negation(arg)
 
-    def and_op(self, left: ClockConstraint, _op, right: ClockConstraint) -> ClockConstraint:
-        return conjunction([left, right])
+    def and_op(self, *operands_and_ops) -> ClockConstraint:
+        return conjunction(operands_and_ops[::2])
 
-    def or_op(self, left: ClockConstraint, _op, right: ClockConstraint) -> ClockConstraint:
-        return disjunction([left, right])
+    def or_op(self, *operands_and_ops) -> ClockConstraint:
+        return disjunction(operands_and_ops[::2])
 
 
 def parse_clock_constraint(text: str) -> ClockConstraint:
@@ -84,6 +84,9 @@ def parse_clock_constraint(text: str) -> ClockConstraint:
         return _ToConstraint().transform(tree)
     except VisitError as exc:  # a bad constant or clock name, found by ClockAtom
         raise AutomatonError(f"not a clock constraint: {text!r} ({exc.orig_exc})") from None
+    except RecursionError:  # hundreds of nested negations or parentheses
+        raise AutomatonError(f"clock constraint nested too deeply for Python's recursion limit: "
+                             f"{text[:40]!r}... ({len(text)} characters)") from None  # fmt: skip
     except UnexpectedInput as exc:
         expected = getattr(exc, "expected", None) or getattr(exc, "allowed", None) or ()
         what = " or ".join(sorted({_EXPECTED.get(str(t), repr(str(t))) for t in expected})) or "the end"

@@ -277,7 +277,7 @@ class TBA:
         if self.atoms is None:
             atoms = mentioned
         else:
-            atoms = frozenset(self.atoms)
+            atoms = frozenset(_names(self.atoms, "atom", repeats=True))
             missing = sorted(mentioned - atoms)
             if missing:
                 raise AutomatonError(f"label constraints mention atoms {missing} that are not in AP {sorted(atoms)}")
@@ -534,7 +534,8 @@ class TBA:
         return "\n".join(lines)
 
 
-def _names(items: object, what: str) -> tuple[str, ...]:
+def _names(items: object, what: str, *, repeats: bool = False) -> tuple[str, ...]:
+    """``items`` as a tuple of identifiers, each once unless ``repeats`` (an AutomatonError naming a bad one)."""
     if isinstance(items, str) or not isinstance(items, Iterable):
         raise AutomatonError(f"expected a list of {what} names, got {items!r}")
     out = tuple(items)
@@ -542,7 +543,7 @@ def _names(items: object, what: str) -> tuple[str, ...]:
     for name in out:
         if not isinstance(name, str) or not IDENTIFIER.match(name):
             raise AutomatonError(f"{what} name {name!r} is not an identifier [A-Za-z_][A-Za-z0-9_]*")
-        if name in seen:
+        if name in seen and not repeats:
             raise AutomatonError(f"{what} {name!r} is listed twice")
         seen.add(name)
     return out

@@ -91,6 +91,8 @@ Workspace = Annotated[
     Discriminator(_workspace_form),
 ]
 
+MAX_NAME = 100  # most characters of an agent's name
+
 
 class _Strict(BaseModel):
     model_config = ConfigDict(extra="forbid", frozen=True)
@@ -158,7 +160,10 @@ class AgentSpec(_Strict):
     @classmethod
     def _printable_name(cls, value: str) -> str:
         if not value.strip() or not value.isprintable():
-            raise ValueError(f"an agent name must be non-empty printable text, got {value!r}")
+            raise ValueError(f"an agent name must be non-empty printable text, got {_short_repr(value)}")
+        if len(value) > MAX_NAME:  # names go into every figure's titles and legends, and every table
+            raise ValueError(f"an agent name has at most {MAX_NAME} characters, got {len(value)}: "
+                             f"{_short_repr(value)}")  # fmt: skip
         return value
 
     @field_validator("services")

@@ -62,8 +62,10 @@ def _is_hashable(value: object) -> bool:
 
 
 def _read_transition(item: object, index: int) -> Transition:
-    if isinstance(item, Transition):
-        return item
+    if isinstance(item, Transition):  # checked as a tuple is (a Transition built by hand may hold any duration)
+        if type(item.duration) is Fraction and item.duration > 0:
+            return item
+        return _read_transition((item.source, item.action, item.target, item.duration), index)
     if isinstance(item, Mapping):
         unknown = sorted(map(str, set(item) - {"source", "action", "target", "duration"}))
         if unknown:
