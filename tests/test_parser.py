@@ -158,3 +158,21 @@ def test_every_formula_the_parser_takes_prints_and_evaluates_within_the_recursio
     # on words of a's only, each shape is true but the alternating !(a & !(a & ...)) of 75 levels (odd: false)
     expected = shape != "!&"
     assert verdict is expected and status == ("found" if expected else "infeasible")
+
+
+def test_formula_nodes_built_in_python_check_their_operands():
+    """``Not(5)`` or ``Atom("a") & 5`` built without complaint and failed later inside printing or the semantics;
+    ``Constant("yes")`` evaluated as true; ``lo_closed="no"`` was a closed bound."""
+    from mitlplan.errors import FormulaTypeError
+
+    a = ast.Atom("a")
+    cases = [(lambda: ast.Not(5), "Not: arg must be a Formula"), (lambda: a & 5, "And: right must be a Formula"),
+             (lambda: ast.Eventually("[0,1]", a), "Eventually: interval must be an Interval, got str"),
+             (lambda: ast.Until(Interval(), a, None), "Until: right must be a Formula"),
+             (lambda: ast.Constant("yes"), "Constant: value must be True or False")]  # fmt: skip
+    for build, message in cases:
+        with pytest.raises(FormulaTypeError, match=message):
+            build()
+    with pytest.raises(TypeError, match="lo_closed must be True or False, got 'no'"):
+        Interval(0, 1, lo_closed="no")
+    assert str(ast.Until(Interval.closed(0, 1), a, ast.Not(a))) == "a U[0,1] !a"

@@ -15,7 +15,7 @@ from collections.abc import Iterable
 from dataclasses import dataclass
 from fractions import Fraction
 
-from ..errors import MITLSyntaxError
+from ..errors import FormulaTypeError, MITLSyntaxError
 from .interval import EVERYTHING, Interval  # noqa: F401 - re-exported
 
 KEYWORDS = frozenset(
@@ -122,6 +122,20 @@ def _wrap(child: Formula, needs: bool) -> str:
     return f"({child})" if needs else str(child)
 
 
+def _check_operands(node: Formula, *names: str) -> None:
+    """A FormulaTypeError unless each field ``names`` of ``node`` is a formula (and its interval an Interval):
+    ``Not(5)`` or ``Atom("a") & 5`` would fail later, deep inside printing or the semantics."""
+    for name in names:
+        value = getattr(node, name)
+        if not isinstance(value, Formula):
+            raise FormulaTypeError(f"{type(node).__name__}: {name} must be a Formula (see parse_mitl), got "
+                                   f"{type(value).__name__} {value!r:.60}")  # fmt: skip
+    interval = getattr(node, "interval", None)
+    if isinstance(node, Temporal) and not isinstance(interval, Interval):
+        raise FormulaTypeError(f"{type(node).__name__}: interval must be an Interval, got {type(interval).__name__} "
+                               f"{interval!r:.60}")  # fmt: skip
+
+
 @dataclass(frozen=True, slots=True)
 class Atom(Formula):
     """An atomic proposition (a service offered in a cell).
@@ -177,6 +191,10 @@ class Constant(Formula):
     value: bool
     precedence = 9
 
+    def __post_init__(self) -> None:
+        if not isinstance(self.value, bool):
+            raise FormulaTypeError(f"Constant: value must be True or False, got {self.value!r:.60}")
+
     def __str__(self) -> str:
         return "true" if self.value else "false"
 
@@ -201,6 +219,9 @@ class Not(Formula):
     """
     arg: Formula
     precedence = 8
+
+    def __post_init__(self) -> None:
+        _check_operands(self, "arg")
 
     def children(self) -> tuple[Formula, ...]:
         """The negated formula, as a one-element tuple.
@@ -232,6 +253,9 @@ class Binary(Formula):
     __slots__ = ()
     symbol = "?"
     right_assoc = False
+
+    def __post_init__(self) -> None:
+        _check_operands(self, "left", "right")
 
     def children(self) -> tuple[Formula, ...]:
         """The two operands.
@@ -369,6 +393,9 @@ class UnaryTemporal(Temporal):
     __slots__ = ()
     keyword = "?"
     precedence = 8
+
+    def __post_init__(self) -> None:
+        _check_operands(self, "arg")
 
     def children(self) -> tuple[Formula, ...]:
         """The operand, as a one-element tuple.

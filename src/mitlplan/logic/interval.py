@@ -46,6 +46,9 @@ class Interval:
     hi_closed: bool = False
 
     def __post_init__(self) -> None:
+        for name in ("lo_closed", "hi_closed"):
+            if not isinstance(getattr(self, name), bool):
+                raise TypeError(f"{name} must be True or False, got {getattr(self, name)!r}")
         lo = to_fraction(self.lo, what="interval lower bound")
         object.__setattr__(self, "lo", lo)
         if self.hi is None:
