@@ -5,6 +5,8 @@ import json
 import subprocess
 import sys
 
+import pytest
+
 from mitlplan import WTS, parse_mitl, search_accepting_run
 from mitlplan.cli import main
 from mitlplan.io.progress import search_progress
@@ -274,3 +276,18 @@ def test_an_interrupt_is_one_line_and_the_shells_status(monkeypatch, capsys):
     assert main(["parse", "F a"]) == 130
     err = capsys.readouterr().err
     assert err.strip() == "mitlplan parse: interrupted" and "Traceback" not in err
+
+
+@pytest.mark.parametrize("error, message", [(MemoryError, "out of memory; give a smaller max_states or a timeout"),
+                                            (RecursionError, "nested too deeply for Python's recursion limit")])
+def test_running_out_of_memory_or_stack_is_one_line(monkeypatch, capsys, error, message):
+    """Under a memory ulimit a search raised MemoryError through the CLI as a traceback."""
+    import mitlplan.cli as cli
+
+    def fails(args):
+        raise error
+
+    monkeypatch.setattr(cli, "_cmd_parse", fails)
+    assert main(["parse", "F a"]) == 2
+    err = capsys.readouterr().err
+    assert err.startswith("mitlplan parse: error: ") and message in err and "Traceback" not in err

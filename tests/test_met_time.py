@@ -3,6 +3,7 @@ formula, checked on lassos against the independent oracle over long unrollings."
 
 from __future__ import annotations
 
+import pytest
 from hypothesis import given, settings
 
 from mitlplan import TimedWord, parse_mitl
@@ -39,3 +40,13 @@ def test_met_time_of_a_patrol_is_never_for_a_recurrence():
                            period="0.8")  # fmt: skip
     assert met_time(parse_mitl("G F[0,2] east"), word) is None
     assert str(met_time(parse_mitl("F[0,1] west"), word)) == "3/5"
+
+
+def test_met_time_past_its_timeout_is_not_known_and_says_so():
+    """Verification gives the lasso's automaton run a time limit (an exploding formula ran for minutes after the
+    plan was found): past it the time is None, with a warning."""
+    patrol = TimedWord.lasso(prefix=[(set(), 0)], loop=[({"a"}, 1), (set(), 2)], period=2)
+    phi = parse_mitl("F[0,1] a")
+    assert met_time(phi, patrol, timeout=60) == 1
+    with pytest.warns(UserWarning, match=r"the time F\[0,1\] a is met at is not known: .* more than 0 s"):
+        assert met_time(phi, patrol, timeout=0) is None

@@ -498,6 +498,10 @@ def main(argv: Sequence[str] | None = None) -> int:
         except (MitlplanError, ValueError, OSError) as exc:
             print(f"mitlplan {args.command}: error: {exc}", file=sys.stderr)
             return 2
+        except MemoryError:  # beyond what the memory check of the searches foresaw (e.g. under a ulimit)
+            print(f"mitlplan {args.command}: error: out of memory; give a smaller max_states or a timeout (scenario "
+                  "budgets, or --max-states/--timeout)", file=sys.stderr)  # fmt: skip
+            return 2
         except RecursionError:  # an input nested beyond what the checks of its reader foresaw
             print(f"mitlplan {args.command}: error: the input is nested too deeply for Python's recursion limit "
                   f"({sys.getrecursionlimit()}); split it up", file=sys.stderr)  # fmt: skip

@@ -36,7 +36,8 @@ class _JointProduct:
 
     def initial(self):
         model = self.model
-        per_agent = [aut.initial(model.label(i, model.initial[i])) for i, aut in enumerate(self.automata)]
+        per_agent = [aut.initial(model.label(i, model.initial[i]), watch=self.budget.watch)
+                     for i, aut in enumerate(self.automata)]
         for configs in itertools.product(*per_agent):
             if self.horizon is None:
                 yield (model.initial, configs, frozenset())
@@ -63,7 +64,7 @@ class _JointProduct:
             specs = tuple(cells[j] for j in model.neighbors[i])
             mine = []
             for target in sorted(model.post(i, cells[i], specs)):
-                for nxt in aut.successors(configs[i], self.delay, model.label(i, target)):
+                for nxt in aut.successors(configs[i], self.delay, model.label(i, target), watch=self.budget.watch):
                     mine.append((target, nxt))
             if not mine:
                 self._cache[node] = out
@@ -228,7 +229,7 @@ def _cost_to_go_tables(ctx: _AgentContext, budget):
     number_of_cell = {c: label_number[lab] for c, lab in label_of_cell.items()}
     label_of = [np.array([number_of_cell[c] for c in row], dtype=np.int64) for row in cells]
     # configurations reachable under any of the agent's labels, with their successors per label
-    configs = list(dict.fromkeys(aut.initial(model.label(i, model.initial[i]))))
+    configs = list(dict.fromkeys(aut.initial(model.label(i, model.initial[i]), watch=budget.watch)))
     config_index = {q: n for n, q in enumerate(configs)}
     succ: list[list[list[int]]] = []
     done = 0
@@ -239,7 +240,7 @@ def _cost_to_go_tables(ctx: _AgentContext, budget):
         row = []
         for lab in label_list:
             nxt = []
-            for q2 in aut.successors(configs[done], delay, lab):
+            for q2 in aut.successors(configs[done], delay, lab, watch=budget.watch):
                 if q2 not in config_index:
                     config_index[q2] = len(configs)
                     configs.append(q2)

@@ -424,6 +424,9 @@ class Problem:
         return build_team_model(self, exact_neighbour_sums=exact_neighbour_sums)
 
 
+MET_TIME_SECONDS = 10  # most seconds verification spends on when a lasso's formula is met (then: not known)
+
+
 def _sampled_word(problem: Problem, i: int, cells: Sequence[int], loop_start: int | None) -> TimedWord:
     services = problem.agents[i].services
     return TimedWord.sampled([problem.decomposition.labels_for(c, services) for c in cells], problem.dt, loop_start)
@@ -658,7 +661,8 @@ def verify_run(problem: Problem, run: JointRun, *, method: str = "given", stats:
         ok = holds(a.formula, word)
         if not ok:
             failures.append(f"agent {a.name}: the sampled word does not satisfy {a.formula}")
-        reports.append(AgentReport(a.name, a.formula, actual, word, ok, met_time(a.formula, word) if ok else None,
+        reports.append(AgentReport(a.name, a.formula, actual, word, ok,
+                                   met_time(a.formula, word, timeout=MET_TIME_SECONDS) if ok else None,
                                    float(ratios[i])))  # fmt: skip
     log.info("verification: %s", "every check passed" if not failures else f"{len(failures)} failed checks")
     return TeamPlan("solved", method, problem, run, tuple(reports), sim, stats, tuple(failures))

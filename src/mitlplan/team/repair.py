@@ -132,7 +132,8 @@ def _replan(model: TeamModel, a: int, automaton: FormulaAutomaton, runs: dict[in
     if geometry is not None:
         allowed = [geometry.around(cell, sides) for cell in current]
     start = model.initial[a]
-    layer = {(start, c): ((node_weight(0, start), 0, 0), None) for c in automaton.initial(model.label(a, start))}
+    layer = {(start, c): ((node_weight(0, start), 0, 0), None) for c in automaton.initial(model.label(a, start),
+                                                                                       watch=budget.watch)}
     layers = [layer]
     for k in range(horizon):
         budget.check_time()
@@ -159,7 +160,7 @@ def _replan(model: TeamModel, a: int, automaton: FormulaAutomaton, runs: dict[in
             for target, penalty, off, label in targets:
                 successors = by_label.get(label)
                 if successors is None:
-                    successors = by_label[label] = automaton.successors(config, delay, label)
+                    successors = by_label[label] = automaton.successors(config, delay, label, watch=budget.watch)
                 for successor in successors:
                     new = (penalty_so_far + penalty, task, off_so_far + off)
                     key = (target, successor)

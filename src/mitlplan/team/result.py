@@ -14,6 +14,7 @@ from fractions import Fraction
 from typing import TYPE_CHECKING
 
 from ..control.simulate import SimulationResult
+from ..errors import warn_user
 from ..exact import format_fraction
 from ..logic import ast
 from ..logic.semantics import holds
@@ -383,7 +384,7 @@ def _number(x: float):
     return int(x) if float(x).is_integer() else float(x)
 
 
-def met_time(phi: ast.Formula, word: TimedWord) -> Fraction | None:
+def met_time(phi: ast.Formula, word: TimedWord, *, timeout: float | None = None) -> Fraction | None:
     """The earliest sample time ``t_k`` at which the prefix up to ``k`` already satisfies ``phi`` for good.
 
     That is the smallest ``k`` such that the finite word of positions ``0..k`` and every longer prefix of ``word``
@@ -399,6 +400,9 @@ def met_time(phi: ast.Formula, word: TimedWord) -> Fraction | None:
         The formula.
     word : TimedWord
         The sampled word, finite or a lasso.
+    timeout : float, optional
+        Seconds for a lasso's automaton run (a formula whose configurations explode can take minutes); past them
+        the answer is None (not known), and a warning says so.
 
     Returns
     -------
@@ -420,7 +424,15 @@ def met_time(phi: ast.Formula, word: TimedWord) -> Fraction | None:
         letters = word.letters(n)
         ok = [holds(phi, TimedWord.finite(letters[: k + 1])) for k in range(n)]
     else:
-        ok = _lasso_prefix_verdicts(phi, word)
+        from ..errors import SearchBudgetExceeded
+        from ..wts.budget import Budget
+
+        try:
+            ok = _lasso_prefix_verdicts(phi, word, Budget(None, timeout))
+        except SearchBudgetExceeded:
+            warn_user(f"the time {phi} is met at is not known: its automaton's run along the lasso took more than "
+                      f"{timeout:g} s")  # fmt: skip
+            return None
         letters = word.letters(len(ok))
     if not ok[-1]:
         return None
@@ -430,7 +442,7 @@ def met_time(phi: ast.Formula, word: TimedWord) -> Fraction | None:
     return letters[k][1]
 
 
-def _lasso_prefix_verdicts(phi: ast.Formula, word: TimedWord) -> list[bool]:
+def _lasso_prefix_verdicts(phi: ast.Formula, word: TimedWord, budget) -> list[bool]:
     """Whether each prefix ``0..i`` satisfies ``phi``, for ``i`` up to the end of the first repeated cycle of the
     automaton's configuration sets, ending with one whole cycle (so the last verdict is False if some verdict
     in the cycle is; then no prefix satisfies ``phi`` for good)."""
@@ -441,7 +453,7 @@ def _lasso_prefix_verdicts(phi: ast.Formula, word: TimedWord) -> list[bool]:
     times = [t for _labels, t in (*word.prefix, *word.loop)] + [word.period]
     scale = tick_scale([phi], times)
     automaton = FormulaAutomaton(phi, scale=scale)
-    configs = frozenset(automaton.initial(word.labels_at(0)))
+    configs = frozenset(automaton.initial(word.labels_at(0), watch=budget.watch))
     verdicts = [any(map(automaton.is_final, configs))]
     seen: dict = {}
     i = 0
@@ -456,5 +468,6 @@ def _lasso_prefix_verdicts(phi: ast.Formula, word: TimedWord) -> list[bool]:
         i += 1
         delay = int((word.time_at(i) - word.time_at(i - 1)) * scale)
         labels = word.labels_at(i)
-        configs = frozenset(c for q in configs for c in automaton.successors(q, delay, labels))
+        configs = frozenset(c for q in configs for c in automaton.successors(q, delay, labels, watch=budget.watch))
+        budget.check_time()
         verdicts.append(any(map(automaton.is_final, configs)))

@@ -227,7 +227,7 @@ def plan_agent(
     start = model.initial[i]
     if not ctx.allowed(start, 0):
         return []
-    initial = [((start, 0), c) for c in automaton.initial(model.label(i, start))]
+    initial = [((start, 0), c) for c in automaton.initial(model.label(i, start), watch=budget.watch)]
 
     def final(node) -> bool:
         (_cell, k), config = node
