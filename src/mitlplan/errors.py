@@ -6,8 +6,30 @@ Every class subclasses a builtin so that callers can catch ``ValueError`` / ``Ru
 
 from __future__ import annotations
 
+import reprlib
 import sys
 import warnings
+
+_REPR = reprlib.Repr()  # (keyword arguments only from Python 3.12)
+_REPR.maxlevel, _REPR.maxlist, _REPR.maxdict, _REPR.maxstring, _REPR.maxother, _REPR.maxlong = 2, 4, 4, 60, 60, 40
+
+
+def short_repr(value: object) -> str:
+    """A short repr of a bad value for a message, bounded in time and length whatever the value (a YAML file can
+    expand to millions of strings; an integer can have thousands of digits).
+
+    Examples
+    --------
+    >>> short_repr("9" * 5000)
+    "'999999999999999999999999999...9999999999999999999999999999'"
+    >>> short_repr([1, 2, 3, 4, 5, 6])
+    '[1, 2, 3, 4, ...]'
+    """
+    try:
+        text = _REPR.repr(value)
+    except Exception:  # a value whose repr fails still gets a message
+        return f"(a value of type {type(value).__name__} that cannot be shown)"
+    return text if len(text) <= 80 else text[:77] + "..."
 
 
 def warn_user(message: str, category: type[Warning] = UserWarning) -> None:

@@ -14,7 +14,7 @@ from collections.abc import Iterable
 from decimal import Decimal, InvalidOperation
 from fractions import Fraction
 
-from .errors import TimeValueError
+from .errors import TimeValueError, short_repr
 
 TimeLike = int | str | Fraction | float | Decimal
 
@@ -25,14 +25,8 @@ MAX_EXPONENT = MAX_DIGITS  # most decimal exponent read (1e1000000000 would buil
 _MAX_BITS = int(MAX_DIGITS * math.log2(10)) + 1  # an integer below 10**MAX_DIGITS has at most this many bits
 
 
-def _shown(value: object, limit: int = 40) -> str:
-    """``repr(value)``, cut in the middle beyond ``limit`` characters (a 5000-digit number in a message)."""
-    text = repr(value)
-    return text if len(text) <= limit else f"{text[: limit // 2]}...{text[-limit // 2 :]} ({len(text)} characters)"
-
-
 def _too_long(what: str, value: object) -> TimeValueError:
-    return TimeValueError(f"{what} {_shown(value)} has more than {MAX_DIGITS} digits, which mitlplan does not read")
+    return TimeValueError(f"{what} {short_repr(value)} has more than {MAX_DIGITS} digits, which mitlplan does not read")
 
 
 def _exact_decimal(dec: Decimal, what: str, value: object) -> Fraction:
@@ -116,7 +110,7 @@ def to_fraction(value: object, *, what: str = "time", allow_negative: bool = Fal
             raise
         except (ValueError, InvalidOperation, ZeroDivisionError):
             raise TimeValueError(
-                f"{what} must be an integer, a decimal such as '0.2' or a ratio such as '1/3', got {_shown(value, 60)}"
+                f"{what} must be an integer, a decimal such as '0.2' or a ratio such as '1/3', got {short_repr(value)}"
             ) from None
     else:
         try:  # numpy scalars and other numbers

@@ -49,6 +49,9 @@ class TransitionError(MitlplanError, ValueError):
     """
 
 
+MAX_DT = 10**100  # the longest time step: dt * v_max and the balls' radii stay far from float overflow
+
+
 def read_lam_dt(lam: object, dt: object) -> tuple[float, Fraction]:
     """Validate ``0 <= lam < 1`` and ``dt > 0`` (exact).
 
@@ -120,17 +123,9 @@ def read_dt(dt: object) -> Fraction:
     if h <= 0:
         raise ParameterError(f"dt must be > 0, got {format_fraction(h)}")
     if h > MAX_DT:
-        raise ParameterError(too_long_dt(h))
+        raise ParameterError(f"dt must be at most 1e100 (positions are computed in floating point, where a step "
+                             f"that long overflows), got {float(h):g}")  # fmt: skip
     return h
-
-
-MAX_DT = 10**100  # the longest time step: dt * v_max and the balls' radii stay far from float overflow
-
-
-def too_long_dt(h: Fraction) -> str:
-    """The message for a time step beyond ``MAX_DT``."""
-    return f"dt must be at most 1e100 (positions are computed in floating point, where a step that long overflows), " \
-           f"got {float(h):g}"  # fmt: skip
 
 
 def neighbour_tuple(system: CoupledSystem, decomposition: Decomposition, agent: int,

@@ -59,8 +59,6 @@ def write_outputs(plan, folder: str | Path, *, figures: bool = True, title: str 
     ...     [p.name for p in write_outputs(synthesize(problem), folder, figures=False)]
     ['plan.json', 'trajectories.csv']
     """
-    if not str(folder).strip():
-        raise MitlplanError(f"write_outputs needs a folder, got {folder!r}")
     check_output_path(folder, folder=True)
     folder = Path(folder)
     written: list[Path] = []

@@ -42,24 +42,24 @@ def check_output_path(path: str | os.PathLike, *, folder: bool) -> None:
     """
     from ..errors import MitlplanError
 
-    if not str(path):
+    if not str(path).strip():
         raise MitlplanError(f"an empty path; give a {'folder' if folder else 'file name'}")
     given = Path(path)
-    if folder and given.exists() and not given.is_dir():
-        raise MitlplanError(f"{path}: is a file; give a folder (it is created if missing)")
-    if not folder and given.is_dir():
-        raise MitlplanError(f"{path}: is a folder; give a file name")
-    parent = next((p for p in given.absolute().parents if p.exists()), None)
-    if not given.exists() and parent is not None and not parent.is_dir():
-        raise MitlplanError(f"{path}: {parent} is a file, so the folder cannot be created")
     try:
-        stream = given.exists() and not folder and not stat.S_ISREG(os.stat(given).st_mode)
+        mode = os.stat(given).st_mode  # through symbolic links
     except OSError:
-        stream = False
-    if stream:  # /dev/stdout, a named pipe: written in place (an open descriptor's rights are not access()'s)
-        return
-    home = given if folder and given.is_dir() else next((p for p in given.absolute().parents if p.is_dir()), None)
-    if home is not None and not os.access(home, os.W_OK | os.X_OK):  # the files go there (atomically, by rename)
+        mode = None  # missing (or unreadable: the write will say so)
+    if folder and mode is not None and not stat.S_ISDIR(mode):
+        raise MitlplanError(f"{path}: is a file; give a folder (it is created if missing)")
+    if not folder and mode is not None and stat.S_ISDIR(mode):
+        raise MitlplanError(f"{path}: is a folder; give a file name")
+    if not folder and mode is not None and not stat.S_ISREG(mode):
+        return  # /dev/stdout, a named pipe: written in place (an open descriptor's rights are not access()'s)
+    # the files go into the folder itself, or into the nearest existing folder above the path (atomically, by rename)
+    home = given if mode is not None and folder else next((p for p in given.absolute().parents if p.exists()), None)
+    if mode is None and home is not None and not home.is_dir():
+        raise MitlplanError(f"{path}: {home} is a file, so the folder cannot be created")
+    if home is not None and not os.access(home, os.W_OK | os.X_OK):
         raise MitlplanError(f"{path}: cannot write into {home} (permission denied)")
 
 

@@ -7,7 +7,6 @@ from __future__ import annotations
 
 import numbers
 import os
-import reprlib
 from collections.abc import Mapping
 from decimal import Decimal
 from fractions import Fraction
@@ -28,7 +27,7 @@ from pydantic import (
 )
 from pydantic_core import InitErrorDetails, PydanticCustomError
 
-from ..errors import MitlplanError, ScenarioError
+from ..errors import MitlplanError, ScenarioError, short_repr
 from ..exact import to_fraction, whole_number
 from .results import load_yaml, read_text
 
@@ -160,10 +159,10 @@ class AgentSpec(_Strict):
     @classmethod
     def _printable_name(cls, value: str) -> str:
         if not value.strip() or not value.isprintable():
-            raise ValueError(f"an agent name must be non-empty printable text, got {_short_repr(value)}")
+            raise ValueError(f"an agent name must be non-empty printable text, got {short_repr(value)}")
         if len(value) > MAX_NAME:  # names go into every figure's titles and legends, and every table
             raise ValueError(f"an agent name has at most {MAX_NAME} characters, got {len(value)}: "
-                             f"{_short_repr(value)}")  # fmt: skip
+                             f"{short_repr(value)}")  # fmt: skip
         return value
 
     @field_validator("services")
@@ -312,20 +311,6 @@ def _polygon(points: list):
     return Polygon([tuple(float(c) for c in p) for p in points])
 
 
-_REPR = reprlib.Repr()  # (keyword arguments only from Python 3.12)
-_REPR.maxlevel, _REPR.maxlist, _REPR.maxdict, _REPR.maxstring, _REPR.maxother, _REPR.maxlong = 2, 4, 4, 60, 60, 40
-
-
-def _short_repr(value: object) -> str:
-    """A short repr of a bad value for a message, bounded in time and length whatever the value (a YAML file can
-    expand to millions of strings; an integer can have thousands of digits)."""
-    try:
-        text = _REPR.repr(value)
-    except Exception:  # a value whose repr fails still gets a message
-        return f"(a value of type {type(value).__name__} that cannot be shown)"
-    return text if len(text) <= 80 else text[:77] + "..."
-
-
 def _format_errors(exc: ValidationError, source: str, data: dict | None = None) -> str:
     """One line per error, ``path: message``; under ``agents`` the path names the agent (``agents.r2.start``, as the
     problem's own errors do) when the file gives it a name of its own, else its position (``agents.1``)."""
@@ -345,7 +330,7 @@ def _format_errors(exc: ValidationError, source: str, data: dict | None = None) 
             msg = "unknown key (not part of the scenario format; see docs/scenarios.md)"
         elif err["type"] not in ("missing", "value_error", "scenario") and "input" in err and "got " not in msg:
             # pydantic's own messages: name the value, as the scenario's own checks do
-            msg += f", got {_short_repr(err['input'])}"
+            msg += f", got {short_repr(err['input'])}"
         lines.append(f"  {path}: {msg}")
     if isinstance(data, dict) and {"states", "transitions"} <= data.keys() and "workspace" not in data:
         lines.append("  (this looks like a weighted transition system, which `mitlplan plan FILE FORMULA` plans; a "

@@ -21,13 +21,13 @@ from fractions import Fraction
 import numpy as np
 
 from ..abstraction.decomposition import Decomposition
-from ..abstraction.transitions import MAX_DT, TRANSITIONS, AgentAbstraction, TransitionError, too_long_dt
+from ..abstraction.transitions import TRANSITIONS, AgentAbstraction, TransitionError, read_dt
 from ..control.optimal import optimal_inputs
 from ..control.simulate import simulate
-from ..dynamics.bounds import BOUNDS, ParameterReport, check_parameters
+from ..dynamics.bounds import BOUNDS, ParameterError, ParameterReport, check_parameters
 from ..dynamics.coupled import CoupledSystem, check_system
 from ..errors import ScenarioError, SearchBudgetExceeded
-from ..exact import format_fraction, to_fraction, whole_number
+from ..exact import format_fraction, whole_number
 from ..logic import ast
 from ..logic.parser import glued_operator_hint
 from ..logic.semantics import holds
@@ -183,11 +183,10 @@ class Problem:
         for k, a in enumerate(self.agents):
             if not isinstance(a, AgentTask):
                 raise TypeError(f"agents[{k}] must be an AgentTask (or use Problem.build), got {a!r}")
-        object.__setattr__(self, "dt", to_fraction(self.dt, what="dt", allow_negative=True))
-        if self.dt <= 0:
-            raise ScenarioError(f"dt must be > 0, got {format_fraction(self.dt)}")
-        if self.dt > MAX_DT:
-            raise ScenarioError(too_long_dt(self.dt))
+        try:
+            object.__setattr__(self, "dt", read_dt(self.dt))
+        except ParameterError as exc:  # dt <= 0 or too long: the problem's own error type
+            raise ScenarioError(str(exc)) from None
         if isinstance(self.lam, bool) or not isinstance(self.lam, int | float) or not 0 <= self.lam < 1:
             raise ScenarioError(f"lam must be a number in [0, 1) (the free share of v_max), got {self.lam!r}")
         if self.mode not in MODES:
